@@ -1,0 +1,1 @@
+"""justin_sim package."""

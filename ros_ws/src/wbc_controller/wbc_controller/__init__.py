@@ -1,0 +1,1 @@
+"""wbc_controller package."""

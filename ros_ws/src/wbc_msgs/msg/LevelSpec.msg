@@ -1,0 +1,3 @@
+# One priority level of a hierarchy.
+string name
+TaskSpec[] tasks
