@@ -94,10 +94,13 @@ if [ "$(cat "$build_stamp" 2>/dev/null)" != "$build_key" ] || [ ! -f "$ws/instal
       export AMENT_PREFIX_PATH="$venv" CMAKE_PREFIX_PATH="$venv"
     fi
     cd "$ws"
-    rm -rf build install
-    colcon build --symlink-install --event-handlers console_cohesion- summary+ \
-      --cmake-args -DPython3_EXECUTABLE="$venv/bin/python" -DBUILD_TESTING=OFF \
-      > "$ws/.wbc-build.log" 2>&1 || { tail -40 "$ws/.wbc-build.log" >&2; exit 1; }
+    build() {
+      colcon build --symlink-install --event-handlers console_cohesion- summary+ \
+        --cmake-args -DPython3_EXECUTABLE="$venv/bin/python" -DBUILD_TESTING=OFF \
+        > "$ws/.wbc-build.log" 2>&1
+    }
+    # Incremental first; a failed incremental build (e.g. a stale build tree) gets one clean retry.
+    build || { rm -rf build install && build; } || { tail -40 "$ws/.wbc-build.log" >&2; exit 1; }
   ) || die "colcon build failed (full log: ros_ws/.wbc-build.log)"
   echo "$build_key" > "$build_stamp"
 else
