@@ -17,5 +17,5 @@ setup(
     maintainer_email="dev@wbc.invalid",
     description="MuJoCo simulation of a Rollin'-Justin-like wheeled humanoid: models, ROS-free simulator library and the simulator node.",
     license="Apache-2.0",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["sim_node = justin_sim.sim_node:main"]},
 )

@@ -1,0 +1,337 @@
+"""ROS 2 node around :class:`justin_sim.Simulator`: a thin adapter (messages <-> arrays).
+
+Topics (see the package README for QoS and rates):
+  published   /clock (rosgraph_msgs/Clock), /joint_states (sensor_msgs/JointState, every non-base
+              joint: torso, arms, head, legs, steering, drive), /odom (nav_msgs/Odometry),
+              /tool_wrenches/{left,right} (WrenchStamped, contact wrench in the tool frame),
+              /tool_poses/{left,right} (PoseStamped, ground-truth tool frame in the world),
+              /diagnostics (diagnostic_msgs/DiagnosticArray)
+  subscribed  /joint_effort_command (sensor_msgs/JointState: name + effort [N m]),
+              /cmd_vel (geometry_msgs/TwistStamped, base frame), /leg_length_command
+              (sensor_msgs/JointState: leg joint names + position [m]), /head_command
+              (sensor_msgs/JointState: head_pan/head_tilt + position [rad])
+
+Modes: ``realtime`` paces physics by the wall clock; ``lockstep`` publishes the state of step k
+and waits (at most ``lockstep_timeout`` of wall time) for the effort command stamped with that
+state's time before it steps, so a controller node in the loop makes runs deterministic.
+"""
+
+from __future__ import annotations
+
+import array
+import time
+from dataclasses import fields
+
+import numpy as np
+import rclpy
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped, TwistStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy._rclpy_pybind11 import RCLError
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import JointState
+
+from .config import SimConfig
+from .errors import SimError
+from .simulator import HAND_SIDES, HEAD_JOINT_NAMES, LEG_JOINT_NAMES, Simulator
+from .steering import WHEEL_NAMES
+
+MODES = ("realtime", "lockstep")
+
+# Node-only parameters: name -> (default, description). The simulator's own parameters come
+# from SimConfig, declared from its fields below, so each parameter is declared exactly once.
+NODE_PARAMETERS: dict[str, tuple[object, str]] = {
+    "mode": ("realtime", f"one of {list(MODES)}"),
+    "publish_rate": (1000.0, "state publish rate in realtime mode [Hz of sim time]; lockstep publishes every step"),
+    "real_time_factor": (1.0, "realtime mode: target sim time / wall time [-]; <= 0 runs as fast as possible"),
+    "aux_decimation": (10, "publish tool poses and wrenches every N-th state [-]"),
+    "lockstep_timeout": (0.5, "lockstep: wall time to wait for a step's command before stepping anyway [s]"),
+    "diagnostics_period": (0.25, "wall-clock period of /diagnostics [s]"),
+    "odom_frame": ("odom", "frame of /odom's pose"),
+    "base_frame": ("base_link", "child frame of /odom; /cmd_vel must be in it (or empty)"),
+    "attach_tools": ([""], "tools to attach at start, as 'side:tool' (e.g. 'right:wiper')"),
+}
+
+
+def _stamp(t: float) -> Time:
+    sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def _seconds(stamp: Time) -> float:
+    return stamp.sec + stamp.nanosec * 1e-9
+
+
+def _doubles(values: np.ndarray) -> array.array:
+    return array.array("d", np.ascontiguousarray(values, dtype=float).tobytes())
+
+
+def _sim_config_docs() -> dict[str, str]:
+    """Field descriptions from SimConfig's 'Attributes:' docstring section."""
+    docs: dict[str, str] = {}
+    for line in (SimConfig.__doc__ or "").splitlines():
+        name, sep, text = line.strip().partition(": ")
+        if sep and name.isidentifier():
+            docs[name] = text
+    return docs
+
+
+class SimNode(Node):
+    """The simulator node; see the module docstring for its interface."""
+
+    def __init__(self) -> None:
+        super().__init__("justin_sim")
+        docs = _sim_config_docs()
+        defaults = SimConfig()
+        for f in fields(SimConfig):
+            self.declare_parameter(
+                f.name, getattr(defaults, f.name), ParameterDescriptor(description=docs.get(f.name, ""))
+            )
+        for name, (default, text) in NODE_PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text, read_only=True))
+        self.config = SimConfig.from_mapping(
+            {f.name: self.get_parameter(f.name).value for f in fields(SimConfig)}
+        )
+        p = {name: self.get_parameter(name).value for name in NODE_PARAMETERS}
+        if p["mode"] not in MODES:
+            raise SimError(f"parameter mode={p['mode']!r}; valid choices: {list(MODES)}")
+        for key in ("publish_rate", "lockstep_timeout", "diagnostics_period"):
+            if not float(p[key]) > 0.0:
+                raise SimError(f"parameter {key} must be > 0, got {p[key]!r}")
+        if int(p["aux_decimation"]) < 1:
+            raise SimError(f"parameter aux_decimation must be >= 1, got {p['aux_decimation']!r}")
+        self.mode = p["mode"]
+        self.lockstep_timeout = float(p["lockstep_timeout"])
+        self.real_time_factor = float(p["real_time_factor"])
+        self.aux_decimation = int(p["aux_decimation"])
+        self.publish_every = max(1, round(1.0 / (float(p["publish_rate"]) * self.config.timestep)))
+        self.odom_frame, self.base_frame = p["odom_frame"], p["base_frame"]
+
+        self.sim = Simulator(self.config)
+        for item in p["attach_tools"]:
+            if item:
+                side, _, tool = item.partition(":")
+                self.sim.attach_tool(tool, side)
+
+        self._rejected: dict[str, int] = {}
+        self._last_rejection = ""
+        self._lockstep_missed = 0
+        self._released_stamp: float | None = None
+        self._publish_count = 0
+        self._js = JointState(name=list(self.sim.joint_names))
+
+        self.pub_clock = self.create_publisher(Clock, "/clock", 10)
+        self.pub_joints = self.create_publisher(JointState, "/joint_states", 10)
+        self.pub_odom = self.create_publisher(Odometry, "/odom", 10)
+        self.pub_wrench = {
+            s: self.create_publisher(WrenchStamped, f"/tool_wrenches/{s}", 10) for s in HAND_SIDES
+        }
+        self.pub_pose = {s: self.create_publisher(PoseStamped, f"/tool_poses/{s}", 10) for s in HAND_SIDES}
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.create_subscription(JointState, "/joint_effort_command", self._on_efforts, 10)
+        self.create_subscription(TwistStamped, "/cmd_vel", self._on_twist, 10)
+        self.create_subscription(JointState, "/leg_length_command", self._on_legs, 10)
+        self.create_subscription(JointState, "/head_command", self._on_head, 10)
+        self.create_timer(float(p["diagnostics_period"]), self.publish_diagnostics)
+        self.get_logger().info(
+            f"justin_sim: scene {self.config.scene!r}, {self.mode}, dt {self.config.timestep} s, "
+            f"{len(self.sim.joint_names)} joints"
+        )
+
+    # ------------------------------------------------------------------ commands
+    def _reject(self, topic: str, reason: str) -> None:
+        self._rejected[topic] = self._rejected.get(topic, 0) + 1
+        self._last_rejection = f"{topic}: {reason}"
+        self.get_logger().warn(f"rejected {topic} command: {reason}", throttle_duration_sec=1.0)
+
+    def _on_efforts(self, msg: JointState) -> None:
+        if len(msg.effort) != len(msg.name):
+            self._reject("joint_effort_command", f"{len(msg.name)} names but {len(msg.effort)} efforts")
+            return
+        try:
+            self.sim.set_joint_torques(np.asarray(msg.effort, dtype=float), names=list(msg.name))
+        except SimError as err:
+            self._reject("joint_effort_command", str(err))
+            return
+        self._released_stamp = _seconds(msg.header.stamp)
+
+    def _on_twist(self, msg: TwistStamped) -> None:
+        if msg.header.frame_id not in ("", self.base_frame):
+            self._reject("cmd_vel", f"frame_id {msg.header.frame_id!r}; must be {self.base_frame!r} or empty")
+            return
+        t = msg.twist
+        if any(abs(v) > 0.0 for v in (t.linear.z, t.angular.x, t.angular.y)):
+            self._reject("cmd_vel", "the base moves in the plane: linear.z, angular.x, angular.y must be 0")
+            return
+        try:
+            self.sim.set_base_twist((t.linear.x, t.linear.y, t.angular.z))
+        except SimError as err:
+            self._reject("cmd_vel", str(err))
+
+    def _on_legs(self, msg: JointState) -> None:
+        if len(msg.position) != len(msg.name):
+            self._reject("leg_length_command", f"{len(msg.name)} names but {len(msg.position)} positions")
+            return
+        by_joint = dict(zip(LEG_JOINT_NAMES, WHEEL_NAMES))
+        unknown = [n for n in msg.name if n not in by_joint]
+        if unknown:
+            self._reject("leg_length_command", f"unknown leg joint(s) {unknown}; valid: {list(LEG_JOINT_NAMES)}")
+            return
+        try:
+            self.sim.set_leg_lengths({by_joint[n]: v for n, v in zip(msg.name, msg.position)})
+        except SimError as err:
+            self._reject("leg_length_command", str(err))
+
+    def _on_head(self, msg: JointState) -> None:
+        if sorted(msg.name) != sorted(HEAD_JOINT_NAMES) or len(msg.position) != len(msg.name):
+            self._reject("head_command", f"needs positions for exactly {list(HEAD_JOINT_NAMES)}")
+            return
+        cmd = dict(zip(msg.name, msg.position))
+        try:
+            self.sim.set_head(cmd["head_pan"], cmd["head_tilt"])
+        except SimError as err:
+            self._reject("head_command", str(err))
+
+    # ------------------------------------------------------------------ state
+    def publish_state(self) -> None:
+        s = self.sim.state(include_tools=False)
+        stamp = _stamp(s.time)
+        self.pub_clock.publish(Clock(clock=stamp))
+        js = self._js
+        js.header.stamp = stamp
+        js.position = _doubles(s.position)
+        js.velocity = _doubles(s.velocity)
+        js.effort = _doubles(s.effort)
+        self.pub_joints.publish(js)
+        odom = Odometry()
+        odom.header.stamp = stamp
+        odom.header.frame_id = self.odom_frame
+        odom.child_frame_id = self.base_frame
+        x, y, yaw = s.base_pose
+        odom.pose.pose.position.x, odom.pose.pose.position.y = float(x), float(y)
+        odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = float(np.sin(yaw / 2)), float(np.cos(yaw / 2))
+        odom.twist.twist.linear.x, odom.twist.twist.linear.y = float(s.base_twist[0]), float(s.base_twist[1])
+        odom.twist.twist.angular.z = float(s.base_twist[2])
+        self.pub_odom.publish(odom)
+        self._publish_count += 1
+        if self._publish_count % self.aux_decimation == 0:
+            self._publish_tools(stamp)
+
+    def _publish_tools(self, stamp: Time) -> None:
+        for side in HAND_SIDES:
+            pose, wrench = self.sim.tool_pose(side), self.sim.tool_wrench(side)
+            ps = PoseStamped()
+            ps.header.stamp, ps.header.frame_id = stamp, "world"
+            pp, q = ps.pose.position, ps.pose.orientation
+            pp.x, pp.y, pp.z = (float(v) for v in pose.position)
+            q.w, q.x, q.y, q.z = (float(v) for v in pose.quaternion)
+            self.pub_pose[side].publish(ps)
+            ws = WrenchStamped()
+            ws.header.stamp, ws.header.frame_id = stamp, wrench.frame
+            f, tq = ws.wrench.force, ws.wrench.torque
+            f.x, f.y, f.z = (float(v) for v in wrench.force)
+            tq.x, tq.y, tq.z = (float(v) for v in wrench.torque)
+            self.pub_wrench[side].publish(ws)
+
+    def publish_diagnostics(self) -> None:
+        st = self.sim.stats
+        s = self.sim.state(include_tools=False)
+        level, message = DiagnosticStatus.OK, "running"
+        if s.torque_timed_out or s.twist_timed_out:
+            level = DiagnosticStatus.ERROR
+            parts = []
+            if s.torque_timed_out:
+                parts.append(f"no valid joint effort command for {self.config.command_timeout} s: "
+                             f"safe torque policy '{self.config.safe_policy}' active")
+            if s.twist_timed_out:
+                parts.append("no valid /cmd_vel: base commanded to rest")
+            message = "; ".join(parts)
+        elif self._rejected:
+            level, message = DiagnosticStatus.WARN, f"rejected commands; last: {self._last_rejection}"
+        values = {f.name: getattr(st, f.name) for f in fields(st)}
+        values.update({f"rejected_{k}": v for k, v in self._rejected.items()})
+        values["lockstep_missed"] = self._lockstep_missed
+        values["sim_time"] = s.time
+        values["mujoco_warnings"] = sum(self.sim.warnings().values())
+        status = DiagnosticStatus(
+            level=level,
+            name="justin_sim",
+            hardware_id="justin_sim/mujoco",
+            message=message,
+            values=[KeyValue(key=k, value=f"{v}") for k, v in values.items()],
+        )
+        diag = DiagnosticArray(status=[status])
+        diag.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(diag)
+
+    # ------------------------------------------------------------------ loops
+    def run(self, executor: SingleThreadedExecutor) -> None:
+        if self.mode == "lockstep":
+            self._run_lockstep(executor)
+        else:
+            self._run_realtime(executor)
+
+    def _run_lockstep(self, executor: SingleThreadedExecutor) -> None:
+        while rclpy.ok(context=self.context):
+            self.publish_state()
+            t_state = self.sim.time
+            deadline = time.monotonic() + self.lockstep_timeout
+            while rclpy.ok(context=self.context):
+                if self._released_stamp is not None and abs(self._released_stamp - t_state) < 0.5e-6:
+                    break
+                remaining = deadline - time.monotonic()
+                if remaining <= 0.0:
+                    self._lockstep_missed += 1
+                    break
+                executor.spin_once(timeout_sec=min(remaining, 0.05))
+            self.sim.step()
+
+    def _run_realtime(self, executor: SingleThreadedExecutor) -> None:
+        paced = self.real_time_factor > 0.0
+        dt_wall = self.config.timestep / self.real_time_factor if paced else 0.0
+        next_step = time.monotonic()
+        k = 0
+        while rclpy.ok(context=self.context):
+            executor.spin_once(timeout_sec=0.0)
+            self.sim.step()
+            k += 1
+            if k % self.publish_every == 0:
+                self.publish_state()
+            if not paced:
+                continue
+            next_step += dt_wall
+            # Wait for the next step by serving callbacks (commands, timers) until it is due.
+            while (remaining := next_step - time.monotonic()) > 0.0:
+                executor.spin_once(timeout_sec=remaining)
+            if remaining < -0.1:  # far behind (e.g. the machine stalled): do not try to catch up
+                next_step = time.monotonic()
+
+
+def main(args: list[str] | None = None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = SimNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        node.run(executor)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except RCLError:
+        if rclpy.ok():  # a real failure, not a publish racing the shutdown of a signal
+            raise
+    except SimError as err:
+        print(f"justin_sim: {err}", flush=True)
+        raise SystemExit(2) from None
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,196 @@
+"""justin_sim node over a real DDS graph: the sim runs as its own process from its entry script;
+this test process plays the controller."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from ros_graph import entry_script
+
+pytestmark = [pytest.mark.node, pytest.mark.timeout(150)]
+
+STEERING_RATE_LIMIT = 2.0  # [rad/s], passed to the node explicitly
+
+
+def sim_args(mode: str, **params) -> list[str]:
+    args = ["--ros-args", "-p", f"mode:={mode}", "-p", f"steering_rate_limit:={STEERING_RATE_LIMIT}"]
+    for key, value in params.items():
+        args += ["-p", f"{key}:={value}"]
+    return args
+
+
+class GravityController:
+    """Answers every /joint_states with Pinocchio gravity torques stamped with the state's time
+    (what lockstep waits for); optionally sends a base twist with each answer."""
+
+    def __init__(self, graph, twist: tuple[float, float, float] | None = None) -> None:
+        from geometry_msgs.msg import TwistStamped
+        from justin_sim import TORQUE_JOINT_NAMES, coupled_torso_torques, robot_xml
+        from sensor_msgs.msg import JointState
+
+        self._JointState, self._TwistStamped = JointState, TwistStamped
+        self._coupled = coupled_torso_torques
+        self.names = list(TORQUE_JOINT_NAMES)
+        self.model = pin.buildModelFromMJCF(str(robot_xml()))
+        self.data = self.model.createData()
+        self.twist = twist
+        self.states: list = []
+        self.pub_effort = graph.node.create_publisher(JointState, "/joint_effort_command", 10)
+        self.pub_twist = graph.node.create_publisher(TwistStamped, "/cmd_vel", 10)
+        graph.node.create_subscription(JointState, "/joint_states", self._on_state, 10)
+        self._q_slot = None
+
+    def _on_state(self, msg) -> None:
+        if self._q_slot is None:
+            self._q_slot = {
+                n: self.model.idx_qs[self.model.getJointId(n)] for n in msg.name if self.model.existJointName(n)
+            }
+            self._v_slot = {n: self.model.idx_vs[self.model.getJointId(n)] for n in self._q_slot}
+        self.states.append(msg)
+        q = pin.neutral(self.model)
+        for name, value in zip(msg.name, msg.position):
+            if name in self._q_slot:
+                q[self._q_slot[name]] = value
+        g = pin.computeGeneralizedGravity(self.model, self.data, q)
+        tau = [float(g[self._v_slot[n]]) for n in self.names]
+        tau[1], tau[2] = self._coupled(*(g[self._v_slot[n]] for n in ("torso_2", "torso_3", "torso_4")))
+        if self.twist is not None:
+            tw = self._TwistStamped()
+            tw.header.stamp = msg.header.stamp
+            tw.twist.linear.x, tw.twist.linear.y, tw.twist.angular.z = self.twist
+            self.pub_twist.publish(tw)
+        cmd = self._JointState(name=self.names, effort=tau)
+        cmd.header.stamp = msg.header.stamp
+        self.pub_effort.publish(cmd)
+
+
+def start_sim(launch, graph, *args):
+    proc = launch(entry_script("justin_sim", "sim_node"), *args)
+    graph.wait_for_node("/justin_sim", timeout=30.0, process=proc)
+    return proc
+
+
+def stamp_s(stamp) -> float:
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def test_lockstep_gravity_compensation_holds_the_tools(launch, graph):
+    from geometry_msgs.msg import PoseStamped
+
+    ctrl = GravityController(graph)
+    poses = {"left": [], "right": []}
+    for side in poses:
+        graph.node.create_subscription(PoseStamped, f"/tool_poses/{side}", poses[side].append, 50)
+    proc = start_sim(launch, graph, *sim_args("lockstep", aux_decimation=10))
+    graph.spin_until(lambda: len(ctrl.states) >= 5001, 120.0, "5 s of lockstep sim time")
+
+    times = np.array([stamp_s(m.header.stamp) for m in ctrl.states])
+    # lockstep: every step answered in time, so consecutive states are exactly one step apart
+    np.testing.assert_allclose(np.diff(times[:5001]), 0.001, atol=1e-9)
+    for side, msgs in poses.items():
+        p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in msgs
+                      if stamp_s(m.header.stamp) <= 5.0 + 1e-9])
+        assert len(p) >= 450, side
+        drift = np.linalg.norm(p - p[0], axis=1).max()
+        print(f"{side} tool drift over 5 s: {drift * 1e3:.3f} mm")
+        assert drift < 1e-3, f"{side} tool drifted {drift * 1e3:.2f} mm"
+    assert proc.running
+
+
+def test_base_twist_is_tracked_within_steering_rate_limit(launch, graph):
+    from nav_msgs.msg import Odometry
+
+    twist = (0.3, 0.1, 0.6)  # vx [m/s], vy [m/s], wz [rad/s]
+    ctrl = GravityController(graph, twist=twist)
+    odom: list = []
+    graph.node.create_subscription(Odometry, "/odom", odom.append, 50)
+    start_sim(launch, graph, *sim_args("lockstep", aux_decimation=1000))
+    graph.spin_until(lambda: len(ctrl.states) >= 3001, 100.0, "3 s of lockstep sim time")
+
+    steer = [i for i, n in enumerate(ctrl.states[0].name) if n.endswith("_steer")]
+    assert len(steer) == 4
+    rates = np.array([[m.velocity[i] for i in steer] for m in ctrl.states])
+    peak = np.abs(rates).max()
+    print(f"peak steering rate {peak:.3f} rad/s (limit {STEERING_RATE_LIMIT})")
+    assert peak <= STEERING_RATE_LIMIT * (1 + 1e-6)
+    assert peak > 0.1  # the wheels did steer
+
+    late = [m for m in odom if stamp_s(m.header.stamp) > 2.0]
+    assert len(late) > 500
+    tw = np.array([[m.twist.twist.linear.x, m.twist.twist.linear.y, m.twist.twist.angular.z] for m in late])
+    err = np.abs(tw - np.array(twist)).max(axis=0)
+    print(f"steady-state twist error (vx, vy, wz): {err}")
+    np.testing.assert_array_less(err, [0.01, 0.01, 0.01])
+    yaw = [2 * math.atan2(m.pose.pose.orientation.z, m.pose.pose.orientation.w) for m in odom[-2:]]
+    assert abs(yaw[-1]) > 0.5  # the base really turned (about 1.5 rad after 3 s)
+
+
+def _diag_values(msg) -> dict[str, str]:
+    return {kv.key: kv.value for kv in msg.status[0].values}
+
+
+def test_malformed_commands_are_rejected_with_diagnostics(launch, graph):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from geometry_msgs.msg import TwistStamped
+    from rosgraph_msgs.msg import Clock
+    from sensor_msgs.msg import JointState
+
+    diags: list = []
+    clock: list = []
+    graph.node.create_subscription(DiagnosticArray, "/diagnostics", diags.append, 10)
+    graph.node.create_subscription(Clock, "/clock", clock.append, 10)
+    pub_effort = graph.node.create_publisher(JointState, "/joint_effort_command", 10)
+    pub_twist = graph.node.create_publisher(TwistStamped, "/cmd_vel", 10)
+    pub_legs = graph.node.create_publisher(JointState, "/leg_length_command", 10)
+    proc = start_sim(launch, graph, *sim_args("realtime", publish_rate=100.0, diagnostics_period=0.1))
+    graph.spin_until(
+        lambda: pub_effort.get_subscription_count() and pub_twist.get_subscription_count()
+        and pub_legs.get_subscription_count() and diags,
+        20.0, "the sim's subscriptions and diagnostics",
+    )
+    # with no command at all the sim holds the arms with its safe policy and says so
+    graph.spin_until(lambda: diags[-1].status[0].level == DiagnosticStatus.ERROR, 10.0, "the timeout ERROR")
+    assert "safe torque policy" in diags[-1].status[0].message
+
+    bad_efforts = [
+        JointState(name=["left_arm_1", "no_such_joint"], effort=[0.0, 0.0]),   # unknown name
+        JointState(name=["left_arm_1", "left_arm_2"], effort=[1.0]),            # wrong length
+        JointState(name=["left_arm_1"], effort=[math.nan]),                      # NaN
+        JointState(name=["right_arm_3"], effort=[math.inf]),                     # Inf
+        JointState(name=["left_arm_1", "left_arm_1"], effort=[1.0, 2.0]),       # duplicate
+        JointState(name=["head_pan"], effort=[1.0]),                             # not torque-controlled
+    ]
+    bad_twists = [TwistStamped(), TwistStamped(), TwistStamped()]
+    bad_twists[0].twist.linear.x = math.nan
+    bad_twists[1].header.frame_id = "map"
+    bad_twists[2].twist.angular.x = 0.3
+    bad_legs = [JointState(name=["leg_xx_length"], position=[0.1]), JointState(name=["leg_fl_length"], position=[])]
+    for msg in bad_efforts:
+        pub_effort.publish(msg)
+    for msg in bad_twists:
+        pub_twist.publish(msg)
+    for msg in bad_legs:
+        pub_legs.publish(msg)
+    # an over-limit torque is clipped (applied, counted), not rejected
+    pub_effort.publish(JointState(name=["left_arm_1"], effort=[1e4]))
+
+    def counted() -> bool:
+        v = _diag_values(diags[-1])
+        return (
+            v.get("rejected_joint_effort_command") == str(len(bad_efforts))
+            and v.get("rejected_cmd_vel") == str(len(bad_twists))
+            and v.get("rejected_leg_length_command") == str(len(bad_legs))
+            and v.get("torques_clipped") == "1"
+        )
+
+    graph.spin_until(counted, 10.0, f"the rejections in /diagnostics (last: {_diag_values(diags[-1])})")
+    assert diags[-1].status[0].level in (DiagnosticStatus.WARN, DiagnosticStatus.ERROR)
+    # the sim keeps running and is still alive
+    t0 = stamp_s(clock[-1].clock)
+    graph.spin_for(1.0)
+    assert stamp_s(clock[-1].clock) > t0 + 0.2
+    assert proc.running
+    assert _diag_values(diags[-1])["mujoco_warnings"] == "0"
