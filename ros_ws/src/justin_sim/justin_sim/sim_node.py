@@ -13,7 +13,9 @@ Topics (see the package README for QoS and rates):
 
 Modes: ``realtime`` paces physics by the wall clock; ``lockstep`` publishes the state of step k
 and waits (at most ``lockstep_timeout`` of wall time) for the effort command stamped with that
-state's time before it steps, so a controller node in the loop makes runs deterministic.
+state's time before it steps, so a controller node in the loop makes runs deterministic. Until the
+first command arrives, the waiting state is published again every 0.1 s (DDS discovery may not be
+complete when the first one goes out).
 """
 
 from __future__ import annotations
@@ -41,6 +43,7 @@ from .simulator import HAND_SIDES, HEAD_JOINT_NAMES, LEG_JOINT_NAMES, Simulator
 from .steering import WHEEL_NAMES
 
 MODES = ("realtime", "lockstep")
+LOCKSTEP_REPUBLISH_PERIOD = 0.1  # [s wall] repeat the waiting state until a controller answers
 
 # Node-only parameters: name -> (default, description). The simulator's own parameters come
 # from SimConfig, declared from its fields below, so each parameter is declared exactly once.
@@ -276,18 +279,24 @@ class SimNode(Node):
             self._run_realtime(executor)
 
     def _run_lockstep(self, executor: SingleThreadedExecutor) -> None:
+        connected = False  # until the first command arrives, a state may find no subscriber yet
         while rclpy.ok(context=self.context):
             self.publish_state()
             t_state = self.sim.time
-            deadline = time.monotonic() + self.lockstep_timeout
+            now = time.monotonic()
+            deadline, republish = now + self.lockstep_timeout, now + LOCKSTEP_REPUBLISH_PERIOD
             while rclpy.ok(context=self.context):
                 if self._released_stamp is not None and abs(self._released_stamp - t_state) < 0.5e-6:
+                    connected = True
                     break
-                remaining = deadline - time.monotonic()
-                if remaining <= 0.0:
+                now = time.monotonic()
+                if now >= deadline:
                     self._lockstep_missed += 1
                     break
-                executor.spin_once(timeout_sec=min(remaining, 0.05))
+                if not connected and now >= republish:
+                    self.publish_state()  # the same state again, for a controller that joined late
+                    republish = now + LOCKSTEP_REPUBLISH_PERIOD
+                executor.spin_once(timeout_sec=min(deadline - now, 0.02))
             self.sim.step()
 
     def _run_realtime(self, executor: SingleThreadedExecutor) -> None:
