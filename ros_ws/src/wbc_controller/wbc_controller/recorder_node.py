@@ -1,0 +1,230 @@
+"""Recorder node: subscribes to a configured topic set as raw serialized messages and writes a
+standard rosbag2 directory (metadata.yaml + MCAP with ros2msg schemas) under
+``<output_dir>/<date>_<run>/``. SIGINT/SIGTERM close the bag; after a SIGKILL, ``reindex`` it.
+
+    recorder --ros-args -p run:=window_demo -p topics:="['/joint_states', '/odom']"
+    recorder --reindex bags/20261213_101500_window_demo
+
+Drops are counted per topic from gaps in the publisher's sequence numbers (topics with one
+publisher) and from DDS message-lost events, stored in metadata.yaml (custom_data) and printed
+when the recorder stops.
+"""
+
+from __future__ import annotations
+
+import os
+import sys
+from datetime import datetime
+from pathlib import Path
+
+import rclpy
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.event_handler import SubscriptionEventCallbacks
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+from .recording.bag_writer import BagError, BagWriter, TopicRecord, reindex
+from .recording.msg_definitions import MessageDefinitionError
+
+DEFAULT_TOPICS = [
+    "/clock",
+    "/joint_states",
+    "/odom",
+    "/joint_effort_command",
+    "/cmd_vel",
+    "/tool_wrenches/left",
+    "/tool_wrenches/right",
+    "/tool_poses/left",
+    "/tool_poses/right",
+    "/storage_functions",
+    "/hierarchy_state",
+    "/diagnostics",
+]
+
+PARAMETERS: dict[str, tuple[object, str]] = {
+    "topics": (DEFAULT_TOPICS, "topics to record; each is subscribed once a publisher shows its type"),
+    "output_dir": ("", "parent directory of the bag; empty = $WBC_ROOT/bags or ./bags"),
+    "run": ("run", "run name; the bag directory is <output_dir>/<YYYYmmdd_HHMMSS>_<run>"),
+    "chunk_size": (256 * 1024, "MCAP chunk size [bytes]; at most one chunk is lost on SIGKILL"),
+    "compression": ("lz4", "chunk compression: none, lz4 or zstd"),
+    "queue_depth": (1000, "subscription history depth [messages]"),
+    "discovery_period": (0.2, "how often the graph is checked for new topics [s]"),
+}
+
+
+def _duration(d) -> dict[str, int]:
+    sec, nsec = divmod(d.nanoseconds, 1_000_000_000)
+    return {"sec": int(sec), "nsec": int(nsec)}
+
+
+def _qos_profiles(profiles) -> list[dict]:
+    """rosbag2 (metadata v9) offered_qos_profiles of the topic's publishers."""
+    return [
+        {
+            "history": qos.history.name.lower(),
+            "depth": int(qos.depth),
+            "reliability": qos.reliability.name.lower(),
+            "durability": qos.durability.name.lower(),
+            "deadline": _duration(qos.deadline),
+            "lifespan": _duration(qos.lifespan),
+            "liveliness": qos.liveliness.name.lower(),
+            "liveliness_lease_duration": _duration(qos.liveliness_lease_duration),
+            "avoid_ros_namespace_conventions": bool(qos.avoid_ros_namespace_conventions),
+        }
+        for qos in profiles
+    ]
+
+
+class _TopicStats:
+    def __init__(self) -> None:
+        self.last_seq: int | None = None
+        self.gaps = 0
+        self.lost_events = 0
+        self.single_publisher = True
+
+
+class RecorderNode(Node):
+    def __init__(self) -> None:
+        super().__init__("recorder")
+        for name, (default, text) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text, read_only=True))
+        p = {name: self.get_parameter(name).value for name in PARAMETERS}
+        topics = [t for t in p["topics"] if t]
+        if not topics:
+            raise BagError("parameter topics is empty: nothing to record")
+        bad = [t for t in topics if not t.startswith("/")]
+        if bad:
+            raise BagError(f"topics must be absolute names starting with '/': {bad}")
+        if int(p["queue_depth"]) < 1 or float(p["discovery_period"]) <= 0.0:
+            raise BagError("queue_depth must be >= 1 and discovery_period > 0")
+        root = p["output_dir"] or os.path.join(os.environ.get("WBC_ROOT", "."), "bags")
+        stamp = datetime.now().strftime("%Y%m%d_%H%M%S")
+        self.bag_path = Path(root) / f"{stamp}_{p['run']}"
+        self.writer = BagWriter(self.bag_path, chunk_size=int(p["chunk_size"]), compression=p["compression"])
+        self.wanted = topics
+        self.depth = int(p["queue_depth"])
+        self.stats: dict[str, _TopicStats] = {}
+        self.errors: dict[str, str] = {}
+        self._subs = []
+        self.create_timer(float(p["discovery_period"]), self._discover)
+        self._discover()
+        self.get_logger().info(f"recording {len(topics)} topics into {self.bag_path}")
+
+    def _discover(self) -> None:
+        types = dict(self.get_topic_names_and_types())
+        for topic in self.wanted:
+            if topic in self.writer.topics or topic in self.errors or topic not in types:
+                continue
+            if len(types[topic]) != 1:
+                self._fail(topic, f"several types on one topic: {types[topic]}")
+                continue
+            infos = self.get_publishers_info_by_topic(topic)
+            if not infos:
+                continue
+            msgtype = types[topic][0]
+            try:
+                rec = self.writer.add_topic(
+                    topic,
+                    msgtype,
+                    type_hash=str(infos[0].topic_type_hash),
+                    qos_profiles=_qos_profiles(i.qos_profile for i in infos),
+                )
+            except MessageDefinitionError as err:
+                self._fail(topic, str(err))
+                continue
+            best_effort = any(i.qos_profile.reliability == ReliabilityPolicy.BEST_EFFORT for i in infos)
+            qos = QoSProfile(
+                history=HistoryPolicy.KEEP_LAST,
+                depth=self.depth,
+                reliability=ReliabilityPolicy.BEST_EFFORT if best_effort else ReliabilityPolicy.RELIABLE,
+            )
+            st = _TopicStats()
+            self.stats[topic] = st
+            events = SubscriptionEventCallbacks(message_lost=lambda e, st=st: self._on_lost(st, e))
+            self._subs.append(
+                self.create_subscription(
+                    _type_class(msgtype), topic, self._make_callback(rec, st), qos, raw=True, event_callbacks=events
+                )
+            )
+
+    def _fail(self, topic: str, reason: str) -> None:
+        self.errors[topic] = reason
+        self.get_logger().error(f"cannot record {topic}: {reason}")
+
+    @staticmethod
+    def _on_lost(st: _TopicStats, event) -> None:
+        st.lost_events += int(getattr(event, "total_count_change", 1))
+
+    def _make_callback(self, rec: TopicRecord, st: _TopicStats):
+        writer = self.writer
+        topic = rec.name
+
+        def on_message(data: bytes, info: dict) -> None:
+            writer.write(rec, data, info["received_timestamp"], info["source_timestamp"])
+            seq = info["publication_sequence_number"]
+            if seq is None:
+                return
+            if st.last_seq is not None and seq > st.last_seq + 1 and st.single_publisher:
+                st.gaps += seq - st.last_seq - 1
+            if st.last_seq is not None and seq <= st.last_seq:
+                # sequence numbers are per publisher: with several, gaps say nothing
+                st.single_publisher = self.count_publishers(topic) <= 1
+            st.last_seq = seq
+
+        return on_message
+
+    def drops(self) -> dict[str, int]:
+        return {t: st.gaps + st.lost_events for t, st in self.stats.items()}
+
+    def close(self) -> str:
+        """Close the bag and return a summary table."""
+        drops = self.drops()
+        self.writer.custom_data.update({f"dropped:{t}": str(n) for t, n in drops.items()})
+        self.writer.custom_data.update({f"not_recorded:{t}": r for t, r in self.errors.items()})
+        self.writer.close()
+        lines = [f"bag: {self.bag_path}", f"{'topic':<28} {'type':<36} {'messages':>9} {'dropped':>8}"]
+        for topic in self.wanted:
+            rec = self.writer.topics.get(topic)
+            if rec is not None:
+                lines.append(f"{topic:<28} {rec.msgtype:<36} {rec.count:>9} {drops.get(topic, 0):>8}")
+            else:
+                lines.append(f"{topic:<28} {'(' + self.errors.get(topic, 'no publisher seen') + ')':<36}")
+        return "\n".join(lines)
+
+
+def _type_class(msgtype: str):
+    package, kind, name = msgtype.split("/")
+    module = __import__(f"{package}.{kind}", fromlist=[name])
+    return getattr(module, name)
+
+
+def main(args: list[str] | None = None) -> None:
+    argv = sys.argv[1:] if args is None else list(args)
+    if argv[:1] == ["--reindex"]:
+        if len(argv) != 2:
+            raise SystemExit("usage: recorder --reindex <bag directory>")
+        n = reindex(Path(argv[1]))
+        print(f"reindexed {argv[1]}: {n} messages")
+        return
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = RecorderNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except BagError as err:
+        print(f"recorder: {err}", flush=True)
+        raise SystemExit(2) from None
+    finally:
+        if node is not None:
+            print(node.close(), flush=True)
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()
