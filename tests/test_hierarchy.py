@@ -1,0 +1,216 @@
+"""TaskHierarchy: the per-cycle evaluation equals the reference projectors; typed errors; ratios."""
+
+from __future__ import annotations
+
+import ch4_helpers as h
+import numpy as np
+import pytest
+from wbc_controller.hierarchy import (
+    PROJECTOR_TYPES,
+    HierarchyLevel,
+    LevelSpecError,
+    MissingMatrixError,
+    NotPositiveDefinite,
+    ProjectorType,
+    TaskHierarchy,
+    UnknownProjectorType,
+    augmented_acceleration_projectors,
+    augmented_projectors,
+    evaluate_hierarchy,
+    successive_projectors,
+)
+
+
+@pytest.fixture(scope="module")
+def stack():
+    model, frames, _ = h.load_robot()
+    rng = np.random.default_rng(11)
+    _, M, Js = h.random_state(model, frames, rng)
+    n = model.nv
+    Jlv = [*h.full_rank_stack(Js, n, 5), np.eye(n)]
+    taus = [rng.normal(size=n) * 10.0 for _ in Jlv]
+    Q, _ = np.linalg.qr(rng.normal(size=(n, n)))
+    K = Q @ np.diag(rng.uniform(20.0, 500.0, n)) @ Q.T
+    return M, K, Jlv, taus
+
+
+def _reference(name: str, Jlv, M, K):
+    structure, consistency = name.split("_", 1)
+    n = M.shape[0]
+    if consistency == "acceleration":
+        if structure == "augmented":
+            return augmented_acceleration_projectors(Jlv, M)
+        Minv = np.linalg.inv(M)
+        return [M @ N @ Minv for N in successive_projectors(Jlv)]  # successive on acceleration level
+    W = {"static": None, "dynamic": M, "stiffness": K}[consistency]
+    f = augmented_projectors if structure == "augmented" else successive_projectors
+    out = f(Jlv, W)
+    assert out[0].shape == (n, n)
+    return out
+
+
+@pytest.mark.parametrize("name", PROJECTOR_TYPES)
+def test_hierarchy_equals_reference_projectors(stack, name):
+    """Cholesky/recursive evaluation == dense (4.4)-(4.13), (4.38)-(4.42) to 1e-10; tau = sum N_i tau_i (4.7)."""
+    M, K, Jlv, taus = stack
+    levels = [HierarchyLevel(J, t, name=f"L{i}") for i, (J, t) in enumerate(zip(Jlv, taus))]
+    res = TaskHierarchy(name, compute_projectors=True).evaluate(levels, M=M, K=K)
+    ref = _reference(name, Jlv, M, K)
+    worst = max(h.rel_err(N, R) for N, R in zip(res.projectors, ref))
+    assert worst < 1e-10
+    tau_ref = sum(R @ t for R, t in zip(ref, taus))
+    assert h.rel_err(res.tau, tau_ref) < 1e-10
+    assert h.rel_err(res.tau_projected[2], ref[2] @ taus[2]) < 1e-10
+    ratios = np.linalg.norm(res.tau_projected, axis=1) / np.linalg.norm(taus, axis=1)
+    assert np.allclose(res.ratios, ratios, rtol=1e-12)
+    assert res.ratios[0] == pytest.approx(1.0)  # level 1 is never projected
+    assert np.all(res.ratios[1:] < 1.0 + 1e-9) or name.endswith(("acceleration", "dynamic", "stiffness"))
+
+
+def test_augmented_hierarchy_is_strict(stack):
+    """Level i's projected torque accelerates no higher level j < i (W = M, (4.23))."""
+    M, _, Jlv, taus = stack
+    levels = [HierarchyLevel(J, t) for J, t in zip(Jlv, taus)]
+    res = TaskHierarchy("augmented_dynamic").evaluate(levels, M=M)
+    Minv = np.linalg.inv(M)
+    worst = 0.0
+    for i in range(1, len(levels)):
+        for j in range(i):
+            # dynamic consistency: no acceleration of higher tasks, J_j M^-1 tau_p_i = 0 (4.23)
+            a = Jlv[j] @ Minv @ res.tau_projected[i]
+            worst = max(
+                worst,
+                np.abs(a).max() / (np.linalg.norm(Jlv[j] @ Minv, 2) * np.linalg.norm(taus[i])),
+            )
+    assert worst < 1e-10
+
+
+def test_rank_deficient_level_is_dropped_smoothly(stack):
+    """A level inside the span of the levels above has no null-space claim (activation 0) and
+    the hierarchy stays strict for the levels below (no algorithmic-singularity blow-up)."""
+    M, _, Jlv, taus = stack
+    n = M.shape[0]
+    dependent = 0.5 * Jlv[0] + 0.2 * Jlv[1]
+    levels = [
+        HierarchyLevel(Jlv[0], taus[0]),
+        HierarchyLevel(Jlv[1], taus[1]),
+        HierarchyLevel(dependent, taus[2]),
+        HierarchyLevel(np.eye(n), taus[3]),
+    ]
+    res = TaskHierarchy("augmented_static", compute_projectors=True).evaluate(levels)
+    assert np.all(res.activations[2] == 0.0)
+    assert h.rel_err(res.projectors[3], res.projectors[2]) < 1e-12  # it claims no null space
+    N4 = res.projectors[3]
+    assert np.abs(N4 @ Jlv[0].T).max() < 1e-10 and np.abs(N4 @ Jlv[1].T).max() < 1e-10
+    assert np.all(np.isfinite(res.tau)) and np.abs(res.tau).max() < 1e3
+
+
+def test_unknown_projector_name_lists_valid_names():
+    with pytest.raises(UnknownProjectorType) as exc:
+        TaskHierarchy("augmented_khatib")
+    for valid in PROJECTOR_TYPES:
+        assert valid in str(exc.value)
+    assert len(PROJECTOR_TYPES) == 8
+    assert ProjectorType.from_name("successive_stiffness").consistency == "stiffness"
+
+
+def test_missing_matrices_and_bad_levels_raise_typed_errors():
+    n = 4
+    lv = [
+        HierarchyLevel(np.eye(n)[:1], np.ones(n)),
+        HierarchyLevel(np.eye(n), np.ones(n)),
+    ]
+    with pytest.raises(MissingMatrixError, match="inertia M"):
+        TaskHierarchy("augmented_dynamic").evaluate(lv)
+    with pytest.raises(MissingMatrixError, match="joint stiffness K"):
+        TaskHierarchy("augmented_stiffness").evaluate(lv, M=np.eye(n))
+    with pytest.raises(NotPositiveDefinite):
+        TaskHierarchy("augmented_dynamic").evaluate(lv, M=-np.eye(n))
+    with pytest.raises(LevelSpecError, match="tau"):
+        HierarchyLevel(np.eye(n), np.ones(n + 1))
+    with pytest.raises(LevelSpecError, match="activation"):
+        HierarchyLevel(np.eye(n)[:2], np.ones(n), activation=[0.5, 1.5])
+    with pytest.raises(LevelSpecError, match="finite"):
+        HierarchyLevel(np.eye(n), np.full(n, np.nan))
+
+
+def test_levels_copy_inputs_and_results_are_read_only():
+    J = np.eye(3)[:1].copy()
+    tau = np.array([1.0, 2.0, 3.0])
+    lv = HierarchyLevel(J, tau)
+    J[0, 0] = 5.0
+    tau[0] = 7.0
+    assert lv.J[0, 0] == 1.0 and lv.tau[0] == 1.0
+    res = evaluate_hierarchy([lv, HierarchyLevel(np.eye(3), np.ones(3))], "augmented_static")
+    with pytest.raises(ValueError):
+        res.tau[0] = 0.0
+    # level 2 loses exactly its component along J_1 (N_2 = I - J_1^T J_1 for a unit row)
+    assert np.allclose(res.tau_projected[1], [0.0, 1.0, 1.0])
+    assert res.ratios[1] == pytest.approx(np.sqrt(2.0 / 3.0))
+
+
+def test_level_from_task_adapter():
+    class Task:  # what the Chapter 3 task library produces
+        J = np.eye(4)[:2]
+        tau = np.arange(4.0)
+        K = np.diag([100.0, 200.0])
+        activation = np.array([1.0, 0.25])
+        name = "cartesian"
+
+    lv = HierarchyLevel.from_task(Task())
+    assert lv.name == "cartesian" and lv.K[1, 1] == 200.0 and lv.activation[1] == 0.25
+    res = evaluate_hierarchy([lv, HierarchyLevel(np.eye(4), np.ones(4))], "augmented_static")
+    # row 1 fully locked, row 2 at 25 %: the posture torque keeps 0 resp. 75 % along them
+    assert np.allclose(res.tau_projected[1], [0.0, 0.75, 1.0, 1.0])
+
+
+def test_hierarchy_package_is_ros_free():
+    """Core math never imports rclpy, messages or a viewer (STYLE practice 1)."""
+    import ast
+    from pathlib import Path
+
+    import wbc_controller.hierarchy as pkg
+    import wbc_controller.planar as planar
+
+    files = [*list(Path(pkg.__file__).parent.glob("*.py")), Path(planar.__file__)]
+    imported = set()
+    for f in files:
+        for node in ast.walk(ast.parse(f.read_text())):
+            if isinstance(node, ast.Import):
+                imported |= {a.name.split(".")[0] for a in node.names}
+            elif isinstance(node, ast.ImportFrom) and node.level == 0:
+                imported.add(node.module.split(".")[0])
+    assert len(files) >= 7
+    assert imported <= {"__future__", "collections", "dataclasses", "functools", "numpy", "eigenpy"}, imported
+
+
+def test_stacked_level_equals_one_level_with_all_rows(stack):
+    M, _, Jlv, taus = stack
+    a = HierarchyLevel(Jlv[0], taus[0], K=np.eye(3) * 100.0, name="pos")
+    b = HierarchyLevel(Jlv[1], taus[1], K=np.eye(3) * 10.0, name="rot")
+    both = HierarchyLevel.stack([a, b], name="tcp")
+    assert both.dim == 6 and both.K[4, 4] == 10.0 and both.activation is None
+    posture = HierarchyLevel(np.eye(M.shape[0]), taus[5])
+    res = TaskHierarchy("augmented_dynamic").evaluate([both, posture], M=M)
+    ref = augmented_projectors([np.vstack(Jlv[:2]), np.eye(M.shape[0])], M)
+    assert h.rel_err(res.tau, taus[0] + taus[1] + ref[1] @ taus[5]) < 1e-10
+
+
+def test_projected_torque_ratio_reveals_aggressive_scaling():
+    """r = ||N tau|| / ||tau||: <= 1 for the symmetric W = I projector, but the acceleration-based
+    projector M N^s M^-1 scales torques by up to cond(M)-like factors (Sec. 4.3.2: the cause of
+    the instability in experiment #1); W = M lies in between."""
+    model, frames, _ = h.load_robot()
+    n = model.nv
+    rng = np.random.default_rng(51)
+    worst = dict.fromkeys(("augmented_static", "augmented_dynamic", "augmented_acceleration"), 0.0)
+    for _ in range(5):
+        _, M, Js = h.random_state(model, frames, rng)
+        Jlv = h.full_rank_stack(Js, n, 2)
+        for _ in range(20):
+            lv = [HierarchyLevel(J, np.zeros(n)) for J in Jlv] + [HierarchyLevel(np.eye(n), rng.normal(size=n))]
+            for name in worst:
+                worst[name] = max(worst[name], TaskHierarchy(name).evaluate(lv, M=M).ratios[-1])
+    assert worst["augmented_static"] <= 1.0 + 1e-12  # measured 0.99
+    assert worst["augmented_dynamic"] > 1.5  # measured 5.6
+    assert worst["augmented_acceleration"] > 50.0  # measured 529
