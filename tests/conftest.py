@@ -10,7 +10,7 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ros_graph import FastDdsShm, NodeProcess, TestGraph, isolate_dds  # noqa: E402
+from ros_graph import FastDdsShm, NodeProcess, TestGraph, isolate_dds
 
 DOMAIN_ID = isolate_dds()  # before any rclpy import in this process or its children
 

@@ -16,16 +16,15 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-import rclpy  # noqa: E402
-import wbc_msgs.msg  # noqa: E402
-from rclpy.action import ActionServer  # noqa: E402
-from rclpy.executors import ExternalShutdownException  # noqa: E402
-from rclpy.node import Node  # noqa: E402
-from rclpy.qos import QoSProfile, ReliabilityPolicy  # noqa: E402
-from wbc_msgs.action import ExecuteTask  # noqa: E402
-from wbc_msgs.srv import SetHierarchy  # noqa: E402
-
-import interface_samples as samples  # noqa: E402
+import interface_samples as samples
+import rclpy
+import wbc_msgs.msg
+from rclpy.action import ActionServer
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.qos import QoSProfile, ReliabilityPolicy
+from wbc_msgs.action import ExecuteTask
+from wbc_msgs.srv import SetHierarchy
 
 QOS = QoSProfile(depth=10, reliability=ReliabilityPolicy.RELIABLE)
 
