@@ -17,5 +17,10 @@ setup(
     maintainer_email="dev@wbc.invalid",
     description='Whole-body impedance controller: ROS-free control library (Ch. 3-6 of the thesis) and the controller node.',
     license="Apache-2.0",
-    entry_points={"console_scripts": ["recorder = wbc_controller.recorder_node:main"]},
+    entry_points={
+        "console_scripts": [
+            "recorder = wbc_controller.recorder_node:main",
+            "analyze_bag = wbc_controller.analyze_bag:main",
+        ]
+    },
 )

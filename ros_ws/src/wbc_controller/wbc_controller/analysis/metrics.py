@@ -1,0 +1,216 @@
+"""Summary numbers of a recorded run, in the thesis' terms. ROS-free.
+
+- storage functions (5.21, 5.64): initial and final value, convergence time (the time after which
+  S_i stays below ``fraction`` of its initial value), and whether S_i is non-increasing once every
+  higher level has converged (the conditional stability of Sec. 5.2.4);
+- task errors of Cartesian tasks; contact-force peaks against an optional limit;
+- activations of unilateral tasks (Sec. 4.4): number and length of active intervals;
+- base speed, yaw rate and steering-rate peaks (Sec. 3.2);
+- loop rate and state-to-command latency; diagnostics errors.
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from .series import RunSeries
+
+
+@dataclass(frozen=True)
+class StorageSummary:
+    level: str
+    initial: float  # [J]
+    final: float  # [J]
+    converged_at: float | None  # [s]; None: never below fraction * initial to the end
+    monotonic_after: float | None  # [s] when the higher levels had converged (None: they never did)
+    max_increase: float | None  # largest rise of S after monotonic_after [J]
+    monotonic: bool | None  # max_increase <= tolerance (None: not decidable, higher levels never converged)
+
+
+@dataclass(frozen=True)
+class ActivationSummary:
+    task: str
+    count: int  # number of intervals with activation > threshold
+    lengths: tuple[float, ...]  # [s]
+    max_ratio: float  # largest projected-torque ratio seen
+
+
+@dataclass(frozen=True)
+class RunSummary:
+    duration: float  # [s]
+    storage: tuple[StorageSummary, ...] = ()
+    task_errors: dict[str, dict[str, float]] = field(default_factory=dict)
+    contact_force_peak: dict[str, float] = field(default_factory=dict)  # topic -> peak |F| [N]
+    contact_force_limit_ok: dict[str, bool] = field(default_factory=dict)
+    activations: tuple[ActivationSummary, ...] = ()
+    base_speed_peak: float | None = None  # [m/s]
+    base_yaw_rate_peak: float | None = None  # [rad/s]
+    steering_rate_peak: float | None = None  # [rad/s]
+    loop_rate: float | None = None  # states per second of run time [Hz]
+    latency_ms: dict[str, float] = field(default_factory=dict)  # p50, p99, max of command - state log time
+    cycle_time_ms: dict[str, float] = field(default_factory=dict)
+    diagnostics: dict[str, object] = field(default_factory=dict)
+    counts: dict[str, int] = field(default_factory=dict)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def convergence_time(t: np.ndarray, s: np.ndarray, fraction: float) -> float | None:
+    """First time after which s stays at or below ``fraction * s[0]`` until the end (None if never)."""
+    if len(s) == 0:
+        return None
+    above = np.flatnonzero(s > fraction * s[0])
+    if len(above) == 0:
+        return float(t[0])
+    last = above[-1]
+    return None if last == len(s) - 1 else float(t[last + 1])
+
+
+def intervals(t: np.ndarray, active: np.ndarray) -> list[tuple[float, float]]:
+    """(start, end) times of the runs where ``active`` is true."""
+    out = []
+    edges = np.diff(np.concatenate(([0], active.astype(np.int8), [0])))
+    for i0, i1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1)):
+        out.append((float(t[i0]), float(t[min(i1, len(t) - 1)])))
+    return out
+
+
+def summarize(
+    run: RunSeries,
+    *,
+    fraction: float = 0.01,
+    tolerance: float = 1e-6,
+    activation_threshold: float = 1e-6,
+    force_limit: float | None = None,
+) -> RunSummary:
+    """Compute the :class:`RunSummary` of a run.
+
+    Args:
+        fraction: convergence threshold relative to the initial storage [-].
+        tolerance: allowed rise of a storage function once the higher levels converged [J].
+        activation_threshold: activation above which a unilateral task counts as active [-].
+        force_limit: contact-force limit [N] the peaks are checked against, if given.
+    """
+    ends = [ts[-1] for ts, _ in run.storage.values() if len(ts)]
+    ends += [ts[-1] for ts, _ in run.activation.values() if len(ts)]
+    if run.base_twist is not None:
+        ends.append(run.base_twist[0][-1])
+    duration = float(max(ends)) if ends else 0.0
+
+    storage = []
+    higher_converged = 0.0
+    for name, (t, s) in run.storage.items():
+        conv = convergence_time(t, s, fraction)
+        since = 0.0 if name == "mobile_base" else higher_converged
+        if np.isfinite(since):
+            after = s[t >= since]
+            rise = float(np.max(after - np.minimum.accumulate(after))) if len(after) else 0.0
+            storage.append(StorageSummary(name, float(s[0]), float(s[-1]), conv, since, rise, rise <= tolerance))
+        else:
+            storage.append(StorageSummary(name, float(s[0]), float(s[-1]), conv, None, None, None))
+        if name != "mobile_base":
+            higher_converged = max(higher_converged, conv if conv is not None else float("inf"))
+
+    task_errors = {}
+    for name, (_t, e) in run.task_error.items():
+        if run.task_type.get(name) == "cartesian_impedance":
+            task_errors[name] = {
+                "mean": float(np.mean(e)), "rms": float(np.sqrt(np.mean(e**2))),
+                "max": float(np.max(e)), "final": float(e[-1]),
+            }
+
+    peaks = {topic: float(np.max(np.linalg.norm(w[:, :3], axis=1))) for topic, (_, w) in run.wrench.items()}
+    limit_ok = {topic: peak <= force_limit for topic, peak in peaks.items()} if force_limit is not None else {}
+
+    activations = []
+    for name, (t, a) in run.activation.items():
+        if np.all(a >= 1.0 - 1e-12):
+            continue  # a bilateral task: always fully active
+        spans = intervals(t, a > activation_threshold)
+        activations.append(ActivationSummary(
+            name, len(spans), tuple(round(e - s, 6) for s, e in spans), float(np.max(run.ratio[name][1]))
+        ))
+
+    summary = dict(
+        duration=duration,
+        storage=tuple(storage),
+        task_errors=task_errors,
+        contact_force_peak=peaks,
+        contact_force_limit_ok=limit_ok,
+        activations=tuple(activations),
+        counts=dict(run.counts),
+    )
+    if run.base_twist is not None:
+        tw = run.base_twist[1]
+        summary["base_speed_peak"] = float(np.max(np.hypot(tw[:, 0], tw[:, 1])))
+        summary["base_yaw_rate_peak"] = float(np.max(np.abs(tw[:, 2])))
+    if run.steering_rate is not None:
+        summary["steering_rate_peak"] = float(np.nanmax(np.abs(run.steering_rate[1])))
+    if run.state_stamps_log is not None:
+        stamps, logs = run.state_stamps_log
+        span = logs[-1] - logs[0]
+        summary["loop_rate"] = float((len(logs) - 1) / span) if span > 0 else None
+        if run.command_stamps_log is not None:
+            first_log = {}
+            for s, lg in zip(stamps, logs):
+                first_log.setdefault(round(s, 9), lg)
+            lat = [lg - first_log[round(s, 9)] for s, lg in zip(*run.command_stamps_log) if round(s, 9) in first_log]
+            if lat:
+                lat_ms = np.array(lat) * 1e3
+                summary["latency_ms"] = {
+                    "p50": float(np.percentile(lat_ms, 50)), "p99": float(np.percentile(lat_ms, 99)),
+                    "max": float(np.max(lat_ms)),
+                }
+    if run.cycle_time is not None:
+        c = run.cycle_time[1] * 1e3
+        summary["cycle_time_ms"] = {"p50": float(np.percentile(c, 50)), "p99": float(np.percentile(c, 99))}
+    errors = [(name, msg) for _t, level, name, msg in run.diagnostics if level >= 2]
+    summary["diagnostics"] = {
+        "messages": len(run.diagnostics),
+        "warnings": sum(1 for d in run.diagnostics if d[1] == 1),
+        "errors": len(errors),
+        "error_messages": sorted({f"{name}: {msg}" for name, msg in errors}),
+    }
+    return RunSummary(**summary)
+
+
+def format_summary(s: RunSummary) -> str:
+    """The summary as a plain-text table."""
+    lines = [f"run duration: {s.duration:.3f} s"]
+    if s.storage:
+        lines.append(f"\n{'storage function':<22} {'initial [J]':>12} {'final [J]':>12} {'converged at [s]':>17} "
+                     f"{'non-increasing after [s]':>25}")
+        for st in s.storage:
+            conv = f"{st.converged_at:.3f}" if st.converged_at is not None else "not converged"
+            if st.monotonic is None:
+                mono = f"{'n/a (a higher level never converged)':>25}"
+            else:
+                verdict = "yes" if st.monotonic else f"NO (+{st.max_increase:.2e} J)"
+                mono = f"{st.monotonic_after:>10.3f}: {verdict}"
+            lines.append(f"{st.level:<22} {st.initial:>12.4g} {st.final:>12.4g} {conv:>17} {mono}")
+    for name, e in s.task_errors.items():
+        lines.append(f"task error {name}: mean {e['mean']:.4g}, rms {e['rms']:.4g}, max {e['max']:.4g}, "
+                     f"final {e['final']:.4g}")
+    for topic, peak in s.contact_force_peak.items():
+        ok = s.contact_force_limit_ok.get(topic)
+        lines.append(f"contact force peak {topic}: {peak:.3f} N" + ("" if ok is None else f" (limit {'ok' if ok else 'EXCEEDED'})"))
+    for a in s.activations:
+        lengths = ", ".join(f"{x:.3f}" for x in a.lengths) or "-"
+        lines.append(f"activations {a.task}: {a.count} (lengths [s]: {lengths}); max torque ratio {a.max_ratio:.3f}")
+    if s.base_speed_peak is not None:
+        lines.append(f"base speed peak {s.base_speed_peak:.3f} m/s, yaw rate peak {s.base_yaw_rate_peak:.3f} rad/s")
+    if s.steering_rate_peak is not None:
+        lines.append(f"steering rate peak {s.steering_rate_peak:.3f} rad/s")
+    if s.loop_rate is not None:
+        lines.append(f"state rate {s.loop_rate:.1f} Hz (wall)")
+    if s.latency_ms:
+        lines.append("state-to-command latency: " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.latency_ms.items()))
+    if s.cycle_time_ms:
+        lines.append("controller cycle: " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.cycle_time_ms.items()))
+    d = s.diagnostics
+    lines.append(f"diagnostics: {d.get('messages', 0)} statuses, {d.get('warnings', 0)} warnings, {d.get('errors', 0)} errors")
+    lines.extend(f"  ERROR {m}" for m in d.get("error_messages", []))
+    return "\n".join(lines)
