@@ -105,8 +105,10 @@ def test_recorded_sim_run_reads_back_with_every_topic_and_count(launch, graph, t
     assert recorded == sorted(recorded)
     assert set(recorded) == set(seen) | {round(seen[-1] + 0.001, 9)}
     assert len(recorded) - len(set(recorded)) == recorded.count(seen[0]) - 1
-    assert len(msgs["/odom"]) == len(msgs["/joint_states"]) == len(msgs["/clock"])
-    assert len(msgs["/tool_poses/left"]) == len(msgs["/joint_states"]) // 10
+    assert {stamp_s(m.header.stamp) for m in msgs["/odom"]} == set(recorded)
+    assert {stamp_s(m.clock) for m in msgs["/clock"]} == set(recorded)
+    poses = {stamp_s(m.header.stamp) for m in msgs["/tool_poses/left"]}
+    assert poses <= set(recorded) and abs(len(poses) - len(set(recorded)) / 10) <= 1.5  # every 10th state
     # metadata.yaml agrees with the MCAP content and reports no drops
     info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
     counts = {t["topic_metadata"]["name"]: t["message_count"] for t in info["topics_with_message_count"]}
@@ -116,14 +118,16 @@ def test_recorded_sim_run_reads_back_with_every_topic_and_count(launch, graph, t
 
 def test_sigkilled_recorder_leaves_a_bag_readable_to_its_last_chunk(launch, graph, tmp_path):
     import interface_samples as samples
+    from rclpy.qos import QoSProfile, ReliabilityPolicy
     from rclpy.serialization import serialize_message
     from wbc_msgs.msg import StorageFunctions
 
     chunk = 16 * 1024
     rec = start_recorder(launch, graph, tmp_path, ["/storage_functions"], "-p", f"chunk_size:={chunk}")
-    pub = graph.node.create_publisher(StorageFunctions, "/storage_functions", 10)
-    graph.spin_until(lambda: pub.get_subscription_count() > 0, 20.0, "the recorder's subscription")
     n_sent = 3000
+    qos = QoSProfile(depth=n_sent, reliability=ReliabilityPolicy.RELIABLE)  # the publisher drops nothing
+    pub = graph.node.create_publisher(StorageFunctions, "/storage_functions", qos)
+    graph.spin_until(lambda: pub.get_subscription_count() > 0, 20.0, "the recorder's subscription")
     for i in range(n_sent):
         msg = samples.storage_functions()
         msg.total = float(i)
@@ -145,5 +149,8 @@ def test_sigkilled_recorder_leaves_a_bag_readable_to_its_last_chunk(launch, grap
     totals = [m.total for m in msgs["/storage_functions"]]
     per_chunk = chunk // len(serialize_message(samples.storage_functions())) + 1
     print(f"kept {len(totals)} of {n_sent} messages after SIGKILL (chunk holds ~{per_chunk})")
+    info = yaml.safe_load((bag / "metadata.yaml").read_text())["rosbag2_bagfile_information"]
+    assert info["custom_data"]["reindexed"] == "true"
+    assert info["custom_data"]["dropped:/storage_functions"] == "0"  # stored before the kill
     assert totals == [float(i) for i in range(len(totals))]  # a gap-free prefix, in order
     assert n_sent - per_chunk * 2 <= len(totals) < n_sent

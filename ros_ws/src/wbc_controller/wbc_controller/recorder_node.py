@@ -108,6 +108,7 @@ class RecorderNode(Node):
         self.errors: dict[str, str] = {}
         self._subs = []
         self.create_timer(float(p["discovery_period"]), self._discover)
+        self.create_timer(1.0, self._store_drops)  # in metadata.yaml too, should the recorder be killed
         self._discover()
         self.get_logger().info(f"recording {len(topics)} topics into {self.bag_path}")
 
@@ -177,11 +178,17 @@ class RecorderNode(Node):
     def drops(self) -> dict[str, int]:
         return {t: st.gaps + st.lost_events for t, st in self.stats.items()}
 
+    def _store_drops(self, write: bool = True) -> None:
+        """Put the drop counts and unrecordable topics into the bag's custom_data (metadata.yaml)."""
+        self.writer.custom_data.update({f"dropped:{t}": str(n) for t, n in self.drops().items()})
+        self.writer.custom_data.update({f"not_recorded:{t}": r for t, r in self.errors.items()})
+        if write:
+            self.writer.write_metadata()
+
     def close(self) -> str:
         """Close the bag and return a summary table."""
         drops = self.drops()
-        self.writer.custom_data.update({f"dropped:{t}": str(n) for t, n in drops.items()})
-        self.writer.custom_data.update({f"not_recorded:{t}": r for t, r in self.errors.items()})
+        self._store_drops(write=False)
         self.writer.close()
         lines = [f"bag: {self.bag_path}", f"{'topic':<28} {'type':<36} {'messages':>9} {'dropped':>8}"]
         for topic in self.wanted:

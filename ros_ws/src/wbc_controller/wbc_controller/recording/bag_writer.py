@@ -10,6 +10,7 @@ does) so that any reader opens the bag up to its last complete chunk.
 from __future__ import annotations
 
 import os
+import struct
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -233,7 +234,7 @@ def reindex(path: Path) -> int:
                     total += 1
                     start = record.log_time if start is None else min(start, record.log_time)
                     end = record.log_time if end is None else max(end, record.log_time)
-        except (McapError, EOFError, ValueError, OSError):
+        except (McapError, EOFError, ValueError, OSError, struct.error):
             pass  # a truncated tail: keep every record before it
         writer.finish()
     os.replace(tmp, src)
