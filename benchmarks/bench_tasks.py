@@ -1,0 +1,127 @@
+"""Per-task evaluation time and the whole Chapter 3 task set on the Justin model.
+
+Run:  source scripts/env.sh && python benchmarks/bench_tasks.py [--cycles 2000]
+
+One "cycle" = RobotState (M, C, g, M^-1, Jacobians: computed once) + every task's evaluate(), along
+a slow 1 kHz trajectory about the pose.  Self-collision covers every active pair of the collision
+model (all pairs minus excluded pairs; the temporal broad phase skips only pairs provably > d0).
+Target: whole set < 0.3 ms median (thesis: 0.3-0.4 ms for its 302-pair self-collision alone).
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "ros_ws" / "src" / "wbc_controller"))
+
+from wbc_controller.model import RobotModel  # noqa: E402
+from wbc_controller.tasks import (  # noqa: E402
+    CartesianImpedance,
+    EndStops,
+    JointImpedance,
+    Manipulability,
+    PlatformSingularityAvoidance,
+    SelfCollisionAvoidance,
+    TorsoWorkspace,
+)
+
+
+def build(robot: RobotModel):
+    left = CartesianImpedance(robot, "left_tcp", (400, 400, 800), (30, 30, 60), 0.7, force_limits=20.0)
+    inf = math.inf
+    right = CartesianImpedance(  # window wiper of Table 7.1: x in [-inf, 10] N
+        robot, "right_tcp", (100, 500, 1000), (500, 10, 10), 0.7, force_limits=[[-inf, 10], [-inf, inf], [-inf, inf]]
+    )
+    tasks = {
+        "cartesian_left": left,
+        "cartesian_right": right,
+        "joint_impedance": JointImpedance(robot, "upper_body", 20.0, 0.7),
+        "end_stops": EndStops(robot, None, 100.0, 0.15, 0.7),
+        "manipulability_left": Manipulability(robot, "left_tcp", "left_arm", 0.05, 100.0),
+        "manipulability_right": Manipulability(robot, "right_tcp", "right_arm", 0.05, 100.0),
+        "self_collision": SelfCollisionAvoidance(robot, 0.15, 25.0, 1.0),
+        "torso_workspace": TorsoWorkspace(robot, 0.1, 50.0, 0.3, 470.0, math.pi / 2),
+    }
+    return tasks
+
+
+def configuration(robot: RobotModel, close: bool) -> np.ndarray:
+    y = robot.neutral()
+    y[robot.joint_index("torso_2")] = 0.3
+    y[robot.joint_index("torso_3")] = 0.6
+    if close:  # hands in front of the chest, several pairs inside d0
+        for side, s in (("left", 1.0), ("right", -1.0)):
+            y[robot.joint_index(f"{side}_arm_2")] = 0.9 * s
+            y[robot.joint_index(f"{side}_arm_4")] = 1.6 * s
+            y[robot.joint_index(f"{side}_arm_1")] = 0.6 * s
+    return y
+
+
+def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.ndarray], dict[str, int]]:
+    rng = np.random.default_rng(0)
+    tasks = build(robot)
+    st = robot.state(y)
+    for t in tasks.values():
+        if isinstance(t, CartesianImpedance):
+            t.set_target(pin.SE3(st.frame_pose(t.frame_id)) * pin.SE3(pin.exp3(np.array([0.1, 0, 0])), np.array([0.02, 0.01, 0.0])))
+    sap = PlatformSingularityAvoidance.from_robot(robot, d0=0.2, f_max=2.0)
+    times: dict[str, list[float]] = {k: [] for k in ["state", *tasks, "platform_singularity", "whole_set"]}
+    dims: dict[str, int] = {}
+    phase = rng.uniform(0, 2 * np.pi, robot.nv)
+    for c in range(cycles + 50):
+        # slow motion about y (0.05 rad amplitude at 0.5 Hz, as sampled at 1 kHz)
+        w = 2 * np.pi * 0.5
+        yc = y + 0.05 * np.sin(w * c * 1e-3 + phase)
+        yd = 0.05 * w * np.cos(w * c * 1e-3 + phase)
+        t0 = time.perf_counter()
+        st = robot.state(yc, yd)
+        t1 = time.perf_counter()
+        rec = {"state": t1 - t0}
+        tau = np.zeros(robot.nv)
+        for name, task in tasks.items():
+            a = time.perf_counter()
+            ev = task.evaluate(st)
+            rec[name] = time.perf_counter() - a
+            tau += ev.tau
+            dims[name] = ev.dim
+        a = time.perf_counter()
+        sap.compute(0.2, 0.1, 0.5)
+        rec["platform_singularity"] = time.perf_counter() - a
+        rec["whole_set"] = time.perf_counter() - t0
+        if c >= 50:
+            for k, v in rec.items():
+                times[k].append(v)
+    return {k: np.array(v) * 1e6 for k, v in times.items()}, dims
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--cycles", type=int, default=2000)
+    ap.add_argument("--robot", default=str(ROOT / "config" / "robots" / "justin.yaml"))
+    args = ap.parse_args()
+    robot = RobotModel.from_yaml(args.robot)
+    print(
+        f"robot {robot.config.name}: n = {robot.nv}, {robot.geom_model.ngeoms} volumes, "
+        f"{len(robot.geom_model.collisionPairs)} collision pairs, {args.cycles} cycles"
+    )
+    for label, close in (("neutral pose", False), ("hands close together", True)):
+        t, dims = run(robot, configuration(robot, close), args.cycles)
+        print(f"\n{label}")
+        print(f"{'component':<24}{'rows':>6}{'min [us]':>10}{'median [us]':>14}{'p90 [us]':>12}{'p99 [us]':>12}")
+        for k, v in t.items():
+            rows = str(dims.get(k, "")) if k in dims else ""
+            print(f"{k:<24}{rows:>6}{np.min(v):>10.1f}{np.median(v):>14.1f}{np.percentile(v, 90):>12.1f}{np.percentile(v, 99):>12.1f}")
+        whole = np.median(t["whole_set"])
+        print(f"whole Chapter 3 set: median {whole / 1000:.3f} ms ({'meets' if whole < 300 else 'misses'} the 0.3 ms target)")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,266 @@
+"""Per-cycle robot state: kinematics and dynamics computed once, shared by all tasks.
+
+One ``RobotState`` per control cycle (2.6): M(y) y_ddot + C(y, y_dot) y_dot + g(y) = tau + tau_ext,
+with C from the Christoffel symbols so that M_dot = C + C^T (2.7).  Everything is expressed in the
+generalized coordinates y of :class:`~wbc_controller.model.robot_model.RobotModel`; arrays handed
+out are read-only.  Frame Jacobians, kinematic Hessians and collision distances are computed lazily
+(first request) and cached for the cycle.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import eigenpy
+import numpy as np
+import pinocchio as pin
+
+from .errors import StateError
+from .robot_model import RobotModel
+
+LOCAL = pin.ReferenceFrame.LOCAL
+WORLD = pin.ReferenceFrame.WORLD
+LOCAL_WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+
+
+def _ro(a: np.ndarray) -> np.ndarray:
+    a.setflags(write=False)
+    return a
+
+
+# Levi-Civita tensor: np.einsum("ijk,nj,nk->ni", LEVI_CIVITA, a, b) = rows of a x b (faster than
+# np.cross for small arrays, whose axis handling dominates)
+LEVI_CIVITA = np.zeros((3, 3, 3))
+for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
+    LEVI_CIVITA[_i, _j, _k], LEVI_CIVITA[_i, _k, _j] = 1.0, -1.0
+LEVI_CIVITA.setflags(write=False)
+
+
+def skew(p: np.ndarray) -> np.ndarray:
+    """[p]x such that skew(p) @ w = p x w."""
+    return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
+
+
+@dataclass(frozen=True)
+class CollisionDistances:
+    """Collision-model pairs with distance below the query threshold (Sec. 3.1.1).
+
+    Attributes:
+        pair_index: (k,) indices into ``geom_model.collisionPairs``.
+        distance: (k,) signed distances d_(i,j) [m] (negative = penetration) (3.4).
+        point_a, point_b: (k, 3) witness points x_i, x_j in world [m].
+        direction: (k, 3) unit collision direction e from x_i to x_j (3.5).
+        n_checked: number of pairs the narrow phase evaluated (after the broad phase).
+    """
+
+    pair_index: np.ndarray
+    distance: np.ndarray
+    point_a: np.ndarray
+    point_b: np.ndarray
+    direction: np.ndarray
+    n_checked: int
+
+
+class RobotState:
+    """Kinematics/dynamics of ``robot`` at (y [m|rad], y_dot [m/s|rad/s]).
+
+    Attributes (all read-only numpy arrays):
+        y, y_dot: (n,) generalized coordinates and velocities.
+        q_pin, v_pin: Pinocchio configuration/velocity of the reduced model.
+        M: (n, n) inertia S^T M S [kg, kg m, kg m^2].
+        C: (n, n) Christoffel Coriolis/centrifugal matrix S^T C S.
+        g: (n,) gravity torques S^T g [N, Nm].
+        M_inv: (n, n) inverse of M.
+        data: the Pinocchio ``Data`` holding the computed kinematics (do not modify).
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        y: np.ndarray,
+        y_dot: np.ndarray,
+        data: pin.Data | None = None,
+        geom_data: pin.GeometryData | None = None,
+    ) -> None:
+        n = robot.nv
+        y = np.array(y, dtype=float).reshape(-1)  # copies: the caller keeps its arrays
+        y_dot = np.array(y_dot, dtype=float).reshape(-1)
+        if y.shape != (n,) or y_dot.shape != (n,):
+            raise StateError(f"expected y, y_dot of size {n}, got {y.shape} and {y_dot.shape}")
+        if not np.isfinite(y @ y + y_dot @ y_dot):
+            raise StateError("non-finite entries in y or y_dot")
+        self.robot = robot
+        self.y, self.y_dot = _ro(y), _ro(y_dot)
+        model = robot.model
+        if data is None:  # the robot's scratch Data: this state is valid until the next one
+            data, geom_data = robot._data, robot._geom_data
+            robot._cycle += 1
+            self._cycle = robot._cycle
+        else:
+            self._cycle = None
+        self.data = data
+        self._geom_data = geom_data
+        S = robot.S
+        q = robot.q_pin(y)
+        v = S @ y_dot
+        self.q_pin, self.v_pin = _ro(q), _ro(v)
+        d = self.data
+        # One pass: CRBA (upper triangle), nle, g, joint Jacobians (WORLD), placements.
+        pin.computeAllTerms(model, d, q, v)
+        pin.computeCoriolisMatrix(model, d, q, v)
+        pin.updateFramePlacements(model, d)
+        Mp = d.M.copy()
+        Mp[robot._tril] = Mp.T[robot._tril]  # CRBA fills the upper triangle only
+        M = S.T @ Mp @ S
+        self.M = _ro(M)
+        self.C = _ro(S.T @ d.C @ S)
+        self.g = _ro(S.T @ d.g)
+        self.M_inv = _ro(eigenpy.LLT(M).solve(robot._eye))  # M is SPD: Cholesky inverse
+        self._frame_J: dict[tuple[int, int], np.ndarray] = {}
+        self._joint_J: dict[int, np.ndarray] = {}
+        self._hessians = False
+        self._collisions: dict[float, CollisionDistances] = {}
+
+    def _check_fresh(self) -> None:
+        if self._cycle is not None and self._cycle != self.robot._cycle:
+            raise StateError(
+                "stale RobotState: a newer state reused the robot's scratch Data; "
+                "pass data=robot.model.createData() to keep several states alive"
+            )
+
+    # ------------------------------------------------------------------ kinematics
+
+    def frame_pose(self, frame: str | int) -> pin.SE3:
+        """Pose oMf of ``frame`` in world (a copy)."""
+        self._check_fresh()
+        fid = frame if isinstance(frame, int) else self.robot.frame_id(frame)
+        return pin.SE3(self.data.oMf[fid])
+
+    def frame_jacobian(self, frame: str | int, reference_frame=LOCAL_WORLD_ALIGNED) -> np.ndarray:
+        """(6, n) frame Jacobian J S w.r.t. y_dot; rows (v [m/s], omega [rad/s]) in ``reference_frame``."""
+        self._check_fresh()
+        fid = frame if isinstance(frame, int) else self.robot.frame_id(frame)
+        key = (fid, int(reference_frame))
+        J = self._frame_J.get(key)
+        if J is None:
+            J = _ro(pin.getFrameJacobian(self.robot.model, self.data, fid, reference_frame) @ self.robot.S)
+            self._frame_J[key] = J
+        return J
+
+    def frame_velocity(self, frame: str | int, reference_frame=LOCAL_WORLD_ALIGNED) -> np.ndarray:
+        """(6,) spatial velocity of ``frame`` (v, omega) in ``reference_frame``."""
+        return self.frame_jacobian(frame, reference_frame) @ self.y_dot
+
+    def joint_jacobian_world(self, joint_id: int) -> np.ndarray:
+        """(6, n) Jacobian of Pinocchio joint ``joint_id`` in the WORLD convention, w.r.t. y_dot."""
+        self._check_fresh()
+        J = self._joint_J.get(joint_id)
+        if J is None:
+            J = _ro(pin.getJointJacobian(self.robot.model, self.data, joint_id, WORLD) @ self.robot.S)
+            self._joint_J[joint_id] = J
+        return J
+
+    def point_jacobian(self, joint_id: int, p_world: np.ndarray) -> np.ndarray:
+        """(3, n) Jacobian of a point rigidly attached to joint ``joint_id`` at ``p_world`` [m] (3.15)."""
+        J = self.joint_jacobian_world(joint_id)
+        return J[:3] - skew(p_world) @ J[3:]
+
+    def kinematic_hessian(self, joint_id: int) -> np.ndarray:
+        """(6, n, n) H[:, a, b] = d J[:, a] / d y_b of the WORLD Jacobian of joint ``joint_id``.
+
+        For scalar joints along one chain, d J_j / d q_k = ad(J_k) J_j (spatial cross product
+        (w_k x v_j + v_k x w_j, w_k x w_j)) for k < j and 0 otherwise; mapped to y by S.
+        """
+        self._check_fresh()
+        J = pin.getJointJacobian(self.robot.model, self.data, joint_id, WORLD)  # (6, n_pin)
+        v, w = J[:3].T, J[3:].T  # (n_pin, 3)
+        Hv = np.cross(w[None, :, :], v[:, None, :]) + np.cross(v[None, :, :], w[:, None, :])  # [j, k, 3]
+        Hw = np.cross(w[None, :, :], w[:, None, :])
+        H = np.concatenate([Hv, Hw], axis=2) * self.robot._strict_lower[:, :, None]  # k < j
+        S = self.robot.S
+        return np.einsum("jki,ja,kb->iab", H, S, S, optimize=True)
+
+    # ------------------------------------------------------------------ dynamics helpers
+
+    def reflected_inertia(self, J: np.ndarray, regularization: float = 1e-9) -> np.ndarray:
+        """(m, m) task-space inertia Lambda = (J M^-1 J^T)^-1 (cf. (3.20)).
+
+        Near kinematic singularities J M^-1 J^T is regularized by ``regularization`` * its trace
+        (damped inverse), so Lambda stays finite and positive definite.
+        """
+        A = J @ self.M_inv @ J.T
+        m = A.shape[0]
+        eps = regularization * max(float(np.trace(A)) / max(m, 1), 1e-12)
+        return np.linalg.inv(A + eps * np.eye(m))
+
+    # ------------------------------------------------------------------ collision model
+
+    @property
+    def geom_data(self) -> pin.GeometryData:
+        if self._geom_data is None:
+            self._geom_data = self.robot.create_geometry_data()
+        return self._geom_data
+
+    def collision_distances(self, d_max: float) -> CollisionDistances:
+        """All active collision pairs with d < ``d_max`` [m], with witness points (3.4, 3.5).
+
+        Volume placements are updated in C++ from the kinematics of this cycle.  Broad phase
+        (temporal, conservative): the robot keeps every pair's last exact distance d_p and the
+        bound W_p . |q - q_last| accumulated since (``RobotModel.pair_lipschitz``); only pairs with
+        d_p - bound < d_max call coal's GJK distance (one C++ call each) and refresh d_p.  At
+        1 kHz this is the pairs near d0 plus the few whose bound ran out.  Cached per ``d_max``.
+        """
+        self._check_fresh()
+        cached = self._collisions.get(d_max)
+        if cached is not None:
+            return cached
+        robot, gd = self.robot, self.geom_data
+        gm = robot.geom_model
+        pin.updateGeometryPlacements(robot.model, self.data, gm, gd)
+        npairs = robot.pair_geoms.shape[0]
+        if npairs == 0:
+            res = _empty_collisions()
+        else:
+            cache = robot._collision_cache
+            q = self.q_pin
+            if cache.q is not None:
+                cache.bound += robot.pair_lipschitz @ np.abs(q - cache.q)
+            cache.q = q
+            cand = np.flatnonzero(cache.d - cache.bound < d_max)
+            cache.bound[cand] = 0.0
+            d_cache = cache.d
+            idx, dist, pa, pb = [], [], [], []
+            for k in cand.tolist():
+                dr = pin.computeDistance(gm, gd, k)
+                dk = dr.min_distance
+                d_cache[k] = dk
+                if dk < d_max:
+                    idx.append(k)
+                    dist.append(dk)
+                    pa.append(dr.getNearestPoint1())
+                    pb.append(dr.getNearestPoint2())
+            if idx:
+                pa_, pb_ = np.array(pa), np.array(pb)
+                diff = pb_ - pa_
+                nd = np.sqrt(np.einsum("ij,ij->i", diff, diff))
+                dist_ = np.array(dist)
+                ok = (dist_ > 1e-9) & (nd > 1e-12)
+                e = diff / np.where(ok, nd, 1.0)[:, None]
+                for r in np.flatnonzero(~ok):  # touching/penetrating: coal's normal (from o1 to o2)
+                    e[r] = np.asarray(gd.distanceResults[idx[r]].normal, dtype=float)
+                res = CollisionDistances(_ro(np.array(idx, dtype=int)), _ro(dist_), _ro(pa_), _ro(pb_), _ro(e), len(cand))
+            else:
+                res = _empty_collisions(len(cand))
+        self._collisions[d_max] = res
+        return res
+
+    def all_pair_distances(self) -> np.ndarray:
+        """(n_pairs,) distance of every active pair [m] (slow: reads every result; for tests/tools)."""
+        pin.updateGeometryPlacements(self.robot.model, self.data, self.robot.geom_model, self.geom_data)
+        pin.computeDistances(self.robot.geom_model, self.geom_data)
+        return np.array([r.min_distance for r in self.geom_data.distanceResults])
+
+
+def _empty_collisions(n_checked: int = 0) -> CollisionDistances:
+    z3 = _ro(np.zeros((0, 3)))
+    return CollisionDistances(_ro(np.zeros(0, dtype=int)), _ro(np.zeros(0)), z3, z3, z3, n_checked)

@@ -1,0 +1,142 @@
+"""Task abstraction and result type shared by the Chapter 3 task library.
+
+A task maps the per-cycle :class:`~wbc_controller.model.RobotState` to a frozen
+:class:`TaskEvaluation`: coordinates x(y), Jacobian J = dx/dy (w.r.t. y_dot), potential V(x),
+task force F = -(dV/dx)^T - D x_dot and torque tau = J^T F (3.1, 3.2).
+"""
+
+from __future__ import annotations
+
+from abc import ABC, abstractmethod
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..damping import damping_matrix_from_mobility
+from ..model.errors import ConfigError
+from ..model.state import RobotState
+
+
+@dataclass(frozen=True)
+class TaskEvaluation:
+    """One task at one control cycle.
+
+    Attributes:
+        name: task name.
+        x: (m,) task coordinates (or error coordinates where x is not a vector space; see the task).
+        J: (m, n) Jacobian w.r.t. y_dot of the reduced model (n = robot.nv).
+        x_dot: (m,) = J y_dot.
+        F: (m,) task force including damping, -(dV/dx)^T - D x_dot (possibly saturated, see task).
+        tau: (n,) = J^T F [N, Nm].
+        potential: V [J].
+        error_norm: task-specific error measure (documented per task).
+        K: (m, m) task stiffness (for stiffness-consistent projectors).
+        D: (m, m) task damping.
+        activation: (m,) in [0, 1] for unilateral tasks, None for bilateral tasks.
+    """
+
+    name: str
+    x: np.ndarray
+    J: np.ndarray
+    x_dot: np.ndarray
+    F: np.ndarray
+    tau: np.ndarray
+    potential: float
+    error_norm: float
+    K: np.ndarray
+    D: np.ndarray
+    activation: np.ndarray | None = None
+
+    @property
+    def dim(self) -> int:
+        return int(self.x.shape[0])
+
+
+class Task(ABC):
+    """Potential-field task (Ch. 3). Parameters are validated in ``__init__``, never in ``evaluate``."""
+
+    name: str
+
+    @abstractmethod
+    def evaluate(self, state: RobotState) -> TaskEvaluation:
+        """Evaluate the task at ``state`` (kinematics/dynamics shared, computed once per cycle)."""
+
+
+def make_evaluation(
+    name: str,
+    x: np.ndarray,
+    J: np.ndarray,
+    state: RobotState,
+    grad: np.ndarray,
+    potential: float,
+    K: np.ndarray,
+    D: np.ndarray,
+    error_norm: float,
+    activation: np.ndarray | None = None,
+) -> TaskEvaluation:
+    """Assemble F = -grad - D x_dot and tau = J^T F; arrays become read-only."""
+    x_dot = J @ state.y_dot
+    F = -grad - D @ x_dot
+    tau = J.T @ F
+    arrays = [x, J, x_dot, F, tau, K, D] + ([activation] if activation is not None else [])
+    for a in arrays:
+        a.setflags(write=False)
+    return TaskEvaluation(name, x, J, x_dot, F, tau, float(potential), float(error_norm), K, D, activation)
+
+
+def task_damping(state: RobotState, J: np.ndarray, K: np.ndarray, xi: float) -> np.ndarray:
+    """D from the reflected inertia Lambda = (J M^-1 J^T)^-1 and K by double diagonalization (3.23)."""
+    if J.shape[0] == 0:
+        return np.zeros((0, 0))
+    return damping_matrix_from_mobility(J @ state.M_inv @ J.T, K, xi)
+
+
+# ------------------------------------------------------------------ repulsive potential (3.8)-(3.10)
+
+
+def repulsive_potential(d: np.ndarray, d0: float, f_max: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Potential (3.8), force (3.10) and local stiffness (3.22) of the cubic repulsive field.
+
+    V(d) = F_max / (3 d0^2) (d0 - d)^3, F(d) = -dV/dd = F_max / d0^2 (d - d0)^2,
+    k(d) = d^2V/dd^2 = 2 F_max (d0 - d) / d0^2 for d <= d0; all zero for d > d0.
+    F(0) = F_max, F(d0) = 0, dF/dd(d0) = 0 (C^2 potential).
+
+    Args:
+        d: distances [m] (negative = penetration; the field continues).
+        d0: activation distance [m]; f_max: force at d = 0 [N].
+
+    Returns:
+        (V [J], F [N], k [N/m]) arrays of the shape of ``d``.
+    """
+    s = np.maximum(d0 - np.asarray(d, dtype=float), 0.0)
+    c = f_max / (d0 * d0)
+    cs = c * s
+    F = cs * s
+    return F * s / 3.0, F, 2.0 * cs
+
+
+def row_mobility(J: np.ndarray, M_inv: np.ndarray) -> np.ndarray:
+    """(m,) J_i M^-1 J_i^T of every row of J (the inverse reflected masses, (3.20))."""
+    return ((J @ M_inv) * J).sum(axis=1)
+
+
+def check_positive(value: float, key: str, allow_zero: bool = False, allow_inf: bool = False) -> float:
+    """Validate a positive scalar parameter at construction time."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)):
+        raise ConfigError(key, f"expected a number, got {value!r}")
+    v = float(value)
+    if np.isnan(v) or (np.isinf(v) and not allow_inf) or v < 0.0 or (v == 0.0 and not allow_zero):
+        raise ConfigError(key, f"expected a {'non-negative' if allow_zero else 'positive'} number, got {value!r}")
+    return v
+
+
+def as_vector(value, m: int, key: str, allow_inf: bool = False) -> np.ndarray:
+    """Broadcast a scalar or a length-m sequence to a float (m,) array."""
+    a = np.array(value, dtype=float).reshape(-1)
+    if a.size == 1:
+        a = np.full(m, a[0])
+    if a.shape != (m,):
+        raise ConfigError(key, f"expected a scalar or {m} values, got {value!r}")
+    if np.any(np.isnan(a)) or (not allow_inf and not np.all(np.isfinite(a))):
+        raise ConfigError(key, f"non-finite values in {value!r}")
+    return a

@@ -1,0 +1,161 @@
+"""Cartesian impedance on a tool frame (3.54, Sec. 7.1, Table 7.1).
+
+Error coordinates (x is SO(3)-valued, so x are error coordinates, not a vector space):
+
+    e_p = R^T (p - p_des)            [m]    translation error in the *tool* frame
+    e_r = log3(R_des^T R)            [rad]  rotation vector of the relative rotation (equal in the
+                                            tool and the desired frame; no Euler angles)
+
+with Jacobians (v, w: LOCAL tool-frame twist)
+
+    d(e_p)/dt = v + e_p x w                  ->  J_p = J_v + [e_p]x J_w
+    d(e_r)/dt = Jlog3(R_des^T R) w           ->  J_r = Jlog3 J_w
+
+so tau = J^T F is exactly the gradient of V(x(y)); singular only at a rotation error of pi.
+
+Per axis i (tool-frame x, y, z translation, then rotation) the potential is quadratic with
+stiffness k_i until the spring force reaches the (possibly one-sided or infinite) limit
+[F_lo,i, F_hi,i] (F_lo <= 0 <= F_hi) and linear beyond, so the spring force is
+clip(-k_i e_i, F_lo,i, F_hi,i) = -dV/de_i.  The total force (spring + damping) is clipped again,
+so the commanded tool-frame force/torque respects the limits exactly for any pose error and
+velocity (Table 7.1, e.g. window wiper x in [-inf, +10] N).  Damping: double diagonalization of
+the reflected inertia (J M^-1 J^T)^-1 and the nominal stiffness (3.23).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pinocchio as pin
+
+from ..damping import check_damping_ratio, damping_matrix_from_mobility
+from ..model.errors import ConfigError
+from ..model.robot_model import RobotModel
+from ..model.state import LOCAL, RobotState, skew
+from .base import Task, TaskEvaluation, as_vector
+
+
+def _limits(value, key: str) -> tuple[np.ndarray, np.ndarray]:
+    """(3, 2) or scalar/(3,) symmetric limits -> (lo, hi) with lo <= 0 <= hi."""
+    if value is None:
+        return np.full(3, -np.inf), np.full(3, np.inf)
+    a = np.array(value, dtype=float)
+    if a.ndim <= 1:
+        hi = as_vector(a, 3, key, allow_inf=True)
+        lo = -hi
+    elif a.shape == (3, 2):
+        lo, hi = a[:, 0].copy(), a[:, 1].copy()
+    else:
+        raise ConfigError(key, f"expected a scalar, 3 values or 3 [lower, upper] pairs, got {value!r}")
+    if np.any(np.isnan(lo) | np.isnan(hi)) or np.any(lo > 0.0) or np.any(hi < 0.0) or np.any(lo >= hi):
+        raise ConfigError(key, f"limits must satisfy lower <= 0 <= upper, lower < upper; got {value!r}")
+    return lo, hi
+
+
+def saturated_quadratic(e: np.ndarray, k: np.ndarray, lo: np.ndarray, hi: np.ndarray):
+    """Per-axis potential V_i [J] and spring force f_i = -dV/de_i = clip(-k_i e_i, lo_i, hi_i).
+
+    Quadratic 1/2 k e^2 inside, continued linearly (C^1) where the spring force would leave
+    [lo, hi]; infinite limits give the plain quadratic.
+    """
+    f_lin = -k * e
+    f = np.minimum(np.maximum(f_lin, lo), hi)
+    V = 0.5 * k * e * e
+    for i in np.flatnonzero(f != f_lin).tolist():  # saturated axes: linear continuation
+        lim = f[i]  # = hi (e < -hi/k) or lo (e > -lo/k)
+        e_b = -lim / k[i]
+        V[i] = 0.5 * k[i] * e_b * e_b - lim * (e[i] - e_b)
+    return V, f
+
+
+class CartesianImpedance(Task):
+    """6-D Cartesian impedance of ``frame`` towards a desired pose (3.54).
+
+    Args:
+        robot: the robot model.
+        frame: tool frame (alias from ``tool_frames`` or a model frame name).
+        stiffness_translation: (3,) [N/m] along the tool x, y, z axes.
+        stiffness_rotation: (3,) [Nm/rad] about the tool axes.
+        damping_ratio: xi [-] for the double diagonalization.
+        force_limits: None (unlimited), scalar/(3,) symmetric [N], or (3, 2) [[lo, hi], ...] with
+            +-inf allowed, in the tool frame.
+        torque_limits: same for the torques [Nm].
+        name: task name.
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        frame: str,
+        stiffness_translation=(500.0, 500.0, 500.0),
+        stiffness_rotation=(30.0, 30.0, 30.0),
+        damping_ratio: float = 0.7,
+        force_limits=None,
+        torque_limits=None,
+        name: str | None = None,
+    ) -> None:
+        self.name = name or f"cartesian_{frame}"
+        self.robot = robot
+        self.frame_id = robot.frame_id(frame, key=f"{self.name}.frame")
+        kt = as_vector(stiffness_translation, 3, f"{self.name}.stiffness_translation")
+        kr = as_vector(stiffness_rotation, 3, f"{self.name}.stiffness_rotation")
+        if np.any(kt <= 0.0) or np.any(kr <= 0.0):
+            raise ConfigError(f"{self.name}.stiffness", "stiffnesses must be > 0")
+        self.k = np.concatenate([kt, kr])
+        self.K = np.diag(self.k)
+        self.K.setflags(write=False)
+        self.xi = check_damping_ratio(damping_ratio, f"{self.name}.damping_ratio")
+        flo, fhi = _limits(force_limits, f"{self.name}.force_limits")
+        tlo, thi = _limits(torque_limits, f"{self.name}.torque_limits")
+        self.lo = np.concatenate([flo, tlo])
+        self.hi = np.concatenate([fhi, thi])
+        self._target = pin.SE3.Identity()
+
+    @property
+    def target(self) -> pin.SE3:
+        """Desired pose of the tool frame in world (a copy)."""
+        return pin.SE3(self._target)
+
+    def set_target(self, transform_world_target: pin.SE3) -> None:
+        """Set the desired tool pose (copied in)."""
+        self._target = pin.SE3(transform_world_target)
+
+    def set_target_from_state(self, state: RobotState) -> None:
+        """Desired pose = current pose (zero error)."""
+        self._target = state.frame_pose(self.frame_id)
+
+    def error(self, oMf: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
+        """(e_p [m] in the tool frame, relative rotation R_des^T R)."""
+        R = oMf.rotation
+        e_p = R.T @ (oMf.translation - self._target.translation)
+        return e_p, self._target.rotation.T @ R
+
+    def evaluate(self, state: RobotState) -> TaskEvaluation:
+        oMf = state.data.oMf[self.frame_id]
+        e_p, R_e = self.error(oMf)
+        e_r = pin.log3(R_e)
+        Jl = state.frame_jacobian(self.frame_id, LOCAL)  # (6, n): v, w in the tool frame
+        Jw = Jl[3:]
+        J = np.concatenate((Jl[:3] + skew(e_p) @ Jw, pin.Jlog3(R_e) @ Jw))  # (6, n)
+        x = np.concatenate((e_p, e_r))
+        V, f_spring = saturated_quadratic(x, self.k, self.lo, self.hi)
+        D = damping_matrix_from_mobility(J @ state.M_inv @ J.T, self.K, self.xi)
+        x_dot = J @ state.y_dot
+        F = np.minimum(np.maximum(f_spring - D @ x_dot, self.lo), self.hi)
+        tau = J.T @ F
+        for a in (x, J, x_dot, F, tau, D):
+            a.setflags(write=False)
+        return TaskEvaluation(
+            name=self.name,
+            x=x,
+            J=J,
+            x_dot=x_dot,
+            F=F,
+            tau=tau,
+            potential=float(V.sum()),
+            error_norm=math.sqrt(e_p @ e_p) + math.sqrt(e_r @ e_r),  # [m] + [rad]
+            K=self.K,
+            D=D,
+            activation=None,
+        )

@@ -1,0 +1,98 @@
+"""Cartesian impedance (3.54, Table 7.1): SO(3) error Jacobian, potential gradient, exact force limits."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+
+sys.path.insert(0, str(Path(__file__).resolve().parent / "data"))
+from wbc_controller.model import ConfigError, RobotModel
+from wbc_controller.tasks import CartesianImpedance, saturated_quadratic
+from wbc_testing import MINI_YAML, fd_gradient, fd_jacobian
+
+INF = np.inf
+
+
+@pytest.fixture(scope="module")
+def robot() -> RobotModel:
+    return RobotModel.from_yaml(MINI_YAML)
+
+
+def _task(robot, **kw):
+    t = CartesianImpedance(robot, "left_tcp", (100.0, 500.0, 1000.0), (500.0, 10.0, 10.0), 0.7, **kw)
+    rng = np.random.default_rng(5)
+    t.set_target(pin.SE3(pin.exp3(rng.normal(size=3) * 0.8), np.array([0.4, 0.3, 1.0])))
+    return t
+
+
+def test_jacobian_and_gradient_match_finite_differences(robot):
+    rng = np.random.default_rng(20)
+    worst_J = worst_g = 0.0
+    for limits in (None, [[-INF, 10.0], [-INF, INF], [-INF, INF]]):
+        task = _task(robot, force_limits=limits)
+        for _ in range(8):
+            y = robot.random_configuration(rng)
+            ev = task.evaluate(robot.state(y))
+            J_fd = fd_jacobian(lambda z, t=task: t.evaluate(robot.state(z)).x, y)
+            g_fd = fd_gradient(lambda z, t=task: t.evaluate(robot.state(z)).potential, y)
+            worst_J = max(worst_J, np.max(np.abs(J_fd - ev.J)))
+            worst_g = max(worst_g, np.max(np.abs(g_fd + ev.tau)) / max(1.0, np.max(np.abs(ev.tau))))
+    assert worst_J < 1e-6
+    assert worst_g < 1e-6
+
+
+def test_force_limits_hold_exactly_for_any_error_and_velocity(robot):
+    """Window wiper (Table 7.1): x in [-inf, +10] N, y, z unlimited; torques limited to +-2 Nm."""
+    rng = np.random.default_rng(21)
+    lo = np.array([-INF, -INF, -INF, -2.0, -2.0, -2.0])
+    hi = np.array([10.0, INF, INF, 2.0, 2.0, 2.0])
+    task = CartesianImpedance(
+        robot,
+        "left_tcp",
+        (100.0, 500.0, 1000.0),
+        (500.0, 10.0, 10.0),
+        1.0,
+        force_limits=[[-INF, 10.0], [-INF, INF], [-INF, INF]],
+        torque_limits=2.0,
+    )
+    n_sat = 0
+    for _ in range(300):
+        task.set_target(pin.SE3(pin.exp3(rng.normal(size=3)), rng.normal(size=3)))
+        st = robot.state(robot.random_configuration(rng), rng.normal(size=robot.nv) * 3.0)
+        F = task.evaluate(st).F
+        assert np.all(lo <= F) and np.all(hi >= F)
+        n_sat += int(np.any(hi == F) or np.any(lo == F))
+    assert n_sat > 50  # the limits were actually reached in many samples
+
+
+def test_zero_error_zero_force_and_translation_in_tool_frame(robot):
+    task = _task(robot)
+    st = robot.state(robot.neutral())
+    task.set_target_from_state(st)
+    ev = task.evaluate(st)
+    assert np.allclose(ev.x, 0.0) and np.allclose(ev.F, 0.0) and ev.potential == 0.0
+    # displace the target 1 cm along the tool x axis: F_x = k_x * 0.01 in the tool frame
+    T = st.frame_pose("left_tcp")
+    task.set_target(pin.SE3(T.rotation, T.translation + T.rotation[:, 0] * 0.01))
+    ev = task.evaluate(st)
+    assert np.allclose(ev.F[:3], [100.0 * 0.01, 0.0, 0.0], atol=1e-9)
+
+
+def test_saturated_quadratic_is_c1():
+    k, lo, hi = np.array([100.0]), np.array([-5.0]), np.array([10.0])
+    e = np.linspace(-1.0, 1.0, 2001)
+    V = np.array([saturated_quadratic(np.array([x]), k, lo, hi)[0][0] for x in e])
+    f = np.array([saturated_quadratic(np.array([x]), k, lo, hi)[1][0] for x in e])
+    assert np.max(np.abs(-np.gradient(V, e) - f)) < 0.2  # force = -dV/de (grid resolution)
+    assert f.max() == 10.0 and f.min() == -5.0
+
+
+def test_invalid_parameters_are_rejected(robot):
+    with pytest.raises(ConfigError):
+        CartesianImpedance(robot, "left_tcp", (100.0, -1.0, 1.0))
+    with pytest.raises(ConfigError):
+        CartesianImpedance(robot, "left_tcp", force_limits=[[1.0, 10.0], [-1, 1], [-1, 1]])  # lower > 0
