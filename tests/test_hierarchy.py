@@ -214,3 +214,16 @@ def test_projected_torque_ratio_reveals_aggressive_scaling():
     assert worst["augmented_static"] <= 1.0 + 1e-12  # measured 0.99
     assert worst["augmented_dynamic"] > 1.5  # measured 5.6
     assert worst["augmented_acceleration"] > 50.0  # measured 529
+
+
+def test_a_unilateral_level_with_no_active_rows_claims_nothing():
+    """A collision task with no pair inside d0 yields a (0, n) level with an empty activation."""
+    rng = np.random.default_rng(7)
+    n = 6
+    A = rng.normal(size=(n, n))
+    M = A @ A.T + n * np.eye(n)
+    empty = HierarchyLevel(J=np.zeros((0, n)), tau=np.zeros(n), activation=np.zeros(0))
+    task = HierarchyLevel(J=rng.normal(size=(2, n)), tau=rng.normal(size=n))
+    for kind in ("augmented_dynamic", "successive_static"):
+        with_empty = TaskHierarchy(kind).evaluate([empty, task], M).tau
+        np.testing.assert_allclose(with_empty, task.tau, atol=1e-12)  # nothing above: unprojected

@@ -351,7 +351,7 @@ class TaskHierarchy:
             if augmented and T is not None:
                 Jh = Jt @ T if accel else Jt @ T.T  # projected rows (4.40) resp. (4.12)
             a_user = lv.activation
-            if a_user is None or a_user.min() == 1.0:
+            if a_user is None or a_user.size == 0 or a_user.min() == 1.0:  # a level may have 0 active rows
                 Lf, a, Rg = self._level_block(Jh, row_norms)
                 TL = Lf if T is None else T @ Lf
                 T = (_identity(n) if T is None else T) - (TL if a is None else TL * a) @ Rg
