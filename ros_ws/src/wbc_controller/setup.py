@@ -21,6 +21,7 @@ setup(
         "console_scripts": [
             "recorder = wbc_controller.recorder_node:main",
             "analyze_bag = wbc_controller.analyze_bag:main",
+            "controller_node = wbc_controller.controller_node:main",
         ]
     },
 )

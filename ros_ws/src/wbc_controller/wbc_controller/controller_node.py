@@ -1,0 +1,376 @@
+"""wbc_controller node: the Chapter 6 whole-body controller over DDS; a thin adapter around
+:class:`wbc_controller.whole_body.WholeBodyController`.
+
+Subscribes /joint_states (sensor_msgs/JointState) and /odom (nav_msgs/Odometry) and answers every
+state (joint states and odometry with the same stamp) with
+  /cmd_vel (geometry_msgs/TwistStamped, base frame) and then /joint_effort_command
+  (sensor_msgs/JointState, name + effort, stamped with the state's stamp: what a lockstep sim waits for).
+Publishes every ``publish_decimation``-th cycle /storage_functions (wbc_msgs/StorageFunctions),
+/hierarchy_state (wbc_msgs/HierarchyState), /wbc/tcp_pose/<task> (PoseStamped) and
+/wbc/tcp_wrench/<task> (WrenchStamped, commanded, tool frame); /diagnostics at 4 Hz (wall).
+Subscribes /cartesian_trajectory (wbc_msgs/CartesianTrajectory). Services /set_hierarchy
+(wbc_msgs/SetHierarchy) and /emergency_stop (std_srvs/SetBool: true holds, false releases).
+
+Safety: torques saturated per joint, base speed/acceleration limited, non-finite results never
+published (the hold command goes out instead), and a wall-clock watchdog: with no new state for
+``state_timeout`` the node publishes the hold command (gravity compensation at the last state,
+zero base velocity), reports ERROR, and resumes when states return.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import rclpy
+from builtin_interfaces.msg import Time
+from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
+from geometry_msgs.msg import PoseStamped, TwistStamped, WrenchStamped
+from nav_msgs.msg import Odometry
+from rcl_interfaces.msg import ParameterDescriptor
+from rclpy._rclpy_pybind11 import RCLError
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.node import Node
+from sensor_msgs.msg import JointState
+from std_srvs.srv import SetBool
+from wbc_msgs.msg import CartesianTrajectory, HierarchyState, LevelStorage, StorageFunctions, TaskState
+from wbc_msgs.srv import SetHierarchy
+
+from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
+from .model import ConfigError
+from .trajectory import CartesianTrajectory as Trajectory
+from .trajectory import TrajectoryError, TrajectoryPoint
+from .whole_body import ControllerConfig, NonFiniteOutput, WholeBodyController
+
+_ROOT = os.environ.get("WBC_ROOT", ".")
+
+PARAMETERS: dict[str, tuple[object, str]] = {
+    "robot_yaml": (f"{_ROOT}/config/robots/justin.yaml", "robot description (model file + YAML)"),
+    "hierarchy_file": (f"{_ROOT}/config/hierarchies/justin_default.yaml", "hierarchy at start-up"),
+    "admittance_mass": ([150.0, 150.0, 30.0], "M_adm diagonal (5.1) [kg, kg, kg m^2]"),
+    "admittance_damping": ([600.0, 600.0, 120.0], "D_adm diagonal (5.1) [kg/s, kg/s, kg m^2/s]"),
+    "coupling_compensation": (True, "add M_qr r_ddot + C_qr r_dot (5.14)"),
+    "joint_damping": (2.0, "upper-body joint damping [N m s/rad]"),
+    "torque_limit_joints": ([""], "joints with their own torque limit (pairs with torque_limit_values)"),
+    "torque_limit_values": ([0.0], "torque limits of torque_limit_joints [N m]"),
+    "default_torque_limit": (100.0, "torque limit of the other joints [N m]"),
+    "max_base_speed": ([0.6, 0.8], "base command limits [m/s, rad/s]"),
+    "max_base_accel": ([1.0, 2.0], "base command acceleration limits [m/s^2, rad/s^2]"),
+    "transition_time": (0.5, "hierarchy switch duration when a request gives none [s]"),
+    "control_period": (0.001, "cycle period used by the admittance and the rates [s]"),
+    "state_timeout": (0.05, "watchdog: wall time without a new state before holding [s]"),
+    "hold_damping": (5.0, "joint damping of the hold command [N m s/rad]"),
+    "publish_decimation": (10, "publish storage functions, hierarchy state, TCP poses/wrenches every N cycles"),
+    "base_frame": ("base_link", "frame of the base twist command"),
+}
+
+
+def _resolve(path: str) -> Path:
+    """A relative path is taken relative to the repository ($WBC_ROOT) when it exists there."""
+    p = Path(path)
+    if not p.is_absolute() and not p.exists() and (Path(_ROOT) / p).exists():
+        return Path(_ROOT) / p
+    return p
+
+
+def _stamp_s(stamp: Time) -> float:
+    return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def _to_time(t: float) -> Time:
+    sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)
+    return Time(sec=sec, nanosec=nanosec)
+
+
+def spec_from_msg(msg):
+    """wbc_msgs/HierarchySpec -> validated HierarchySpecData (HierarchySpecError otherwise)."""
+    return spec_from_mapping({
+        "name": msg.name,
+        "projector_type": msg.projector_type or "augmented_dynamic",
+        "levels": [
+            {"name": lvl.name, "tasks": [
+                {"name": t.name, "type": t.type, "frame": t.frame, "reference_frame": t.reference_frame,
+                 "stiffness": list(t.stiffness), "damping_ratio": list(t.damping_ratio),
+                 "force_min": list(t.force_min), "force_max": list(t.force_max), "joints": list(t.joints),
+                 "parameters": [{"key": kv.key, "value": kv.value} for kv in t.parameters]}
+                for t in lvl.tasks]}
+            for lvl in msg.levels
+        ],
+    }, source="hierarchy")
+
+
+def trajectory_from_msg(msg: CartesianTrajectory, now: float) -> Trajectory:
+    if msg.header.frame_id not in ("", "world"):
+        raise TrajectoryError(f"header.frame_id {msg.header.frame_id!r}: only '' or 'world' is supported")
+    start = _stamp_s(msg.header.stamp) or now
+    points = []
+    for p in msg.points:
+        q = p.pose.orientation
+        points.append(TrajectoryPoint(
+            time=start + p.time_from_start.sec + 1e-9 * p.time_from_start.nanosec,
+            position=np.array([p.pose.position.x, p.pose.position.y, p.pose.position.z]),
+            quaternion=np.array([q.x, q.y, q.z, q.w]),
+            linear_velocity=np.array([p.twist.linear.x, p.twist.linear.y, p.twist.linear.z]),
+        ))
+    return Trajectory(points)
+
+
+class ControllerNode(Node):
+    def __init__(self) -> None:
+        super().__init__("wbc_controller")
+        for name, (default, text) in PARAMETERS.items():
+            self.declare_parameter(name, default, ParameterDescriptor(description=text, read_only=True))
+        p = {name: self.get_parameter(name).value for name in PARAMETERS}
+        joints, values = [j for j in p["torque_limit_joints"] if j], list(p["torque_limit_values"])
+        if joints and len(joints) != len(values):
+            raise ConfigError("torque_limit_values", f"{len(values)} values for {len(joints)} torque_limit_joints")
+        for key in ("control_period", "state_timeout"):
+            if not float(p[key]) > 0.0:
+                raise ConfigError(key, f"must be > 0, got {p[key]!r}")
+        config = ControllerConfig(
+            robot_yaml=_resolve(p["robot_yaml"]),
+            admittance_mass=tuple(p["admittance_mass"]),
+            admittance_damping=tuple(p["admittance_damping"]),
+            coupling_compensation=bool(p["coupling_compensation"]),
+            joint_damping=float(p["joint_damping"]),
+            torque_limit=dict(zip(joints, (float(v) for v in values))),
+            default_torque_limit=float(p["default_torque_limit"]),
+            max_base_speed=tuple(p["max_base_speed"]),
+            max_base_accel=tuple(p["max_base_accel"]),
+            transition_time=float(p["transition_time"]),
+        )
+        self.ctl = WholeBodyController(config, load_hierarchy(_resolve(p["hierarchy_file"])))
+        self.dt = float(p["control_period"])
+        self.state_timeout = float(p["state_timeout"])
+        self.hold_damping = float(p["hold_damping"])
+        self.decimation = max(1, int(p["publish_decimation"]))
+        self.base_frame = p["base_frame"]
+
+        self._js: JointState | None = None
+        self._odom: Odometry | None = None
+        self._done_stamp: float | None = None
+        self._last_state_wall = None
+        self._last_y = None
+        self._holding_reason = ""
+        self._estop = False
+        self._cycles = 0
+        self._cycle_time = 0.0
+        self._counts = {"cycles": 0, "holds": 0, "non_finite": 0, "rejected_hierarchies": 0,
+                        "rejected_trajectories": 0, "malformed_states": 0, "saturated_torques": 0}
+        self._last_rejection = ""
+
+        self.pub_cmd = self.create_publisher(JointState, "/joint_effort_command", 10)
+        self.pub_twist = self.create_publisher(TwistStamped, "/cmd_vel", 10)
+        self.pub_storage = self.create_publisher(StorageFunctions, "/storage_functions", 10)
+        self.pub_hier = self.create_publisher(HierarchyState, "/hierarchy_state", 10)
+        self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self._tcp_pubs: dict[str, tuple] = {}
+        self.create_subscription(JointState, "/joint_states", self._on_joint_states, 10)
+        self.create_subscription(Odometry, "/odom", self._on_odom, 10)
+        self.create_subscription(CartesianTrajectory, "/cartesian_trajectory", self._on_trajectory, 10)
+        self.create_service(SetHierarchy, "/set_hierarchy", self._on_set_hierarchy)
+        self.create_service(SetBool, "/emergency_stop", self._on_estop)
+        self.create_timer(min(0.005, self.state_timeout / 4), self._watchdog)
+        self.create_timer(0.25, self._publish_diagnostics)
+        self.get_logger().info(f"wbc_controller: hierarchy {self.ctl.spec.name!r}, {len(self.ctl.motor_joints)} joints")
+
+    # ------------------------------------------------------------------ state in, command out
+    def _on_joint_states(self, msg: JointState) -> None:
+        if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name) or not (
+            np.all(np.isfinite(msg.position)) and np.all(np.isfinite(msg.velocity))
+        ):
+            self._counts["malformed_states"] += 1
+            self._last_rejection = "joint_states: lengths differ or non-finite values"
+            return
+        self._js = msg
+        self._try_cycle()
+
+    def _on_odom(self, msg: Odometry) -> None:
+        self._odom = msg
+        self._try_cycle()
+
+    def _try_cycle(self) -> None:
+        js, odom = self._js, self._odom
+        if js is None or odom is None:
+            return
+        t = _stamp_s(js.header.stamp)
+        if abs(_stamp_s(odom.header.stamp) - t) > 1e-9 or t == self._done_stamp:
+            return
+        self._done_stamp = t
+        self._last_state_wall = time.monotonic()
+        q = odom.pose.pose.orientation
+        yaw = 2.0 * math.atan2(q.z, q.w)
+        tw = odom.twist.twist
+        y, y_dot = self.ctl.generalized(
+            dict(zip(js.name, js.position)), dict(zip(js.name, js.velocity)),
+            (odom.pose.pose.position.x, odom.pose.pose.position.y, yaw), (tw.linear.x, tw.linear.y, tw.angular.z),
+        )
+        self._last_y = y
+        if self._estop:
+            self._send_hold(js.header.stamp, y, y_dot)
+            return
+        if self._holding_reason:
+            self.get_logger().info(f"state is back after: {self._holding_reason}; resuming")
+            self._holding_reason = ""
+        start = time.perf_counter()
+        try:
+            out = self.ctl.compute(y, y_dot, t, self.dt)
+        except NonFiniteOutput as err:
+            self._counts["non_finite"] += 1
+            self._last_rejection = str(err)
+            self._send_hold(js.header.stamp, y, y_dot)
+            return
+        self._cycle_time = time.perf_counter() - start
+        self._counts["cycles"] += 1
+        self._counts["saturated_torques"] += out.saturated
+        self._send(js.header.stamp, out.torques, out.base_twist)
+        self._cycles += 1
+        if self._cycles % self.decimation == 0:
+            self._publish_state(js.header.stamp, out)
+
+    def _send(self, stamp: Time, torques: dict[str, float], twist) -> None:
+        tw = TwistStamped()
+        tw.header.stamp, tw.header.frame_id = stamp, self.base_frame
+        tw.twist.linear.x, tw.twist.linear.y, tw.twist.angular.z = (float(v) for v in twist)
+        self.pub_twist.publish(tw)  # before the efforts: the effort command releases a lockstep step
+        cmd = JointState(name=list(torques), effort=[float(v) for v in torques.values()])
+        cmd.header.stamp = stamp
+        self.pub_cmd.publish(cmd)
+
+    def _send_hold(self, stamp: Time, y, y_dot) -> None:
+        self._counts["holds"] += 1
+        self._send(stamp, self.ctl.hold(y, y_dot, self.hold_damping), (0.0, 0.0, 0.0))
+
+    def _watchdog(self) -> None:
+        if self._last_state_wall is None or self._holding_reason:
+            return
+        age = time.monotonic() - self._last_state_wall
+        if age > self.state_timeout:
+            self._holding_reason = f"no state for {age * 1e3:.0f} ms (timeout {self.state_timeout * 1e3:.0f} ms)"
+            self.get_logger().error(f"watchdog: {self._holding_reason}; holding")
+            stamp = self._js.header.stamp if self._js is not None else Time()
+            self._send_hold(stamp, self._last_y, np.zeros_like(self._last_y))
+            self._publish_diagnostics()
+
+    # ------------------------------------------------------------------ requests
+    def _on_set_hierarchy(self, request, response):
+        try:
+            spec = spec_from_msg(request.hierarchy)
+            now = self._done_stamp if self._done_stamp is not None else 0.0
+            response.reason = self.ctl.set_hierarchy(spec, now, request.transition_time)
+            response.accepted = True
+        except HierarchySpecError as err:
+            self._counts["rejected_hierarchies"] += 1
+            self._last_rejection = f"set_hierarchy: {err}"
+            response.accepted, response.reason = False, str(err)
+        return response
+
+    def _on_trajectory(self, msg: CartesianTrajectory) -> None:
+        try:
+            now = self._done_stamp if self._done_stamp is not None else 0.0
+            self.ctl.set_trajectory(msg.task, trajectory_from_msg(msg, now))
+        except (TrajectoryError, HierarchySpecError) as err:
+            self._counts["rejected_trajectories"] += 1
+            self._last_rejection = f"cartesian_trajectory for {msg.task!r}: {err}"
+            self.get_logger().warn(self._last_rejection, throttle_duration_sec=1.0)
+
+    def _on_estop(self, request, response):
+        self._estop = bool(request.data)
+        response.success = True
+        response.message = "emergency stop engaged: holding" if self._estop else "emergency stop released"
+        self.get_logger().warn(response.message)
+        return response
+
+    # ------------------------------------------------------------------ outputs
+    def _tcp_publishers(self, task: str):
+        if task not in self._tcp_pubs:
+            self._tcp_pubs[task] = (
+                self.create_publisher(PoseStamped, f"/wbc/tcp_pose/{task}", 10),
+                self.create_publisher(WrenchStamped, f"/wbc/tcp_wrench/{task}", 10),
+            )
+        return self._tcp_pubs[task]
+
+    def _publish_state(self, stamp: Time, out) -> None:
+        sf = StorageFunctions(hierarchy=self.ctl.spec.name)
+        sf.header.stamp = stamp
+        for lvl in out.levels:
+            sf.levels.append(LevelStorage(name=lvl.name, storage=lvl.storage, storage_rate=lvl.storage_rate,
+                                          kinetic=lvl.kinetic, potential=lvl.potential))
+        m = out.mobile_base
+        sf.mobile_base = LevelStorage(name=m.name, storage=m.storage, storage_rate=m.storage_rate,
+                                      kinetic=m.kinetic, potential=m.potential)
+        sf.total = sum(lvl.storage for lvl in out.levels) + m.storage
+        self.pub_storage.publish(sf)
+        hs = HierarchyState(name=self.ctl.spec.name, projector_type=self.ctl.spec.projector_type,
+                            cycle_time=self._cycle_time, transition_progress=out.transition_progress)
+        hs.header.stamp = stamp
+        hs.tasks = [TaskState(name=r.name, type=r.type, level=r.level, activation=r.activation,
+                              error_norm=r.error_norm, potential=r.potential,
+                              projected_torque_ratio=min(r.projected_torque_ratio, 1e6)) for r in out.tasks]
+        self.pub_hier.publish(hs)
+        for task, pose in out.tool_poses.items():
+            pub_pose, pub_wrench = self._tcp_publishers(task)
+            ps = PoseStamped()
+            ps.header.stamp, ps.header.frame_id = stamp, "world"
+            ps.pose.position.x, ps.pose.position.y, ps.pose.position.z = (float(v) for v in pose.translation)
+            qx, qy, qz, qw = (float(v) for v in _quat_xyzw(pose.rotation))
+            ps.pose.orientation.x, ps.pose.orientation.y, ps.pose.orientation.z, ps.pose.orientation.w = qx, qy, qz, qw
+            pub_pose.publish(ps)
+            F = out.tool_wrenches[task]
+            ws = WrenchStamped()
+            ws.header.stamp, ws.header.frame_id = stamp, task
+            ws.wrench.force.x, ws.wrench.force.y, ws.wrench.force.z = (float(v) for v in F[:3])
+            ws.wrench.torque.x, ws.wrench.torque.y, ws.wrench.torque.z = (float(v) for v in F[3:])
+            pub_wrench.publish(ws)
+
+    def _publish_diagnostics(self) -> None:
+        level, message = DiagnosticStatus.OK, "running"
+        if self._estop:
+            level, message = DiagnosticStatus.ERROR, "emergency stop engaged: holding"
+        elif self._holding_reason:
+            level, message = DiagnosticStatus.ERROR, f"watchdog: {self._holding_reason}; holding"
+        elif self._last_state_wall is None:
+            level, message = DiagnosticStatus.WARN, "waiting for /joint_states and /odom"
+        elif self._last_rejection:
+            level, message = DiagnosticStatus.WARN, f"last rejection: {self._last_rejection}"
+        values = {**self._counts, "hierarchy": self.ctl.spec.name, "cycle_time_ms": f"{self._cycle_time * 1e3:.3f}"}
+        diag = DiagnosticArray(status=[DiagnosticStatus(
+            level=level, name="wbc_controller", hardware_id="wbc_controller", message=message,
+            values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])])
+        diag.header.stamp = self.get_clock().now().to_msg()
+        self.pub_diag.publish(diag)
+
+
+def _quat_xyzw(R: np.ndarray) -> np.ndarray:
+    q = pin.Quaternion(R)
+    return np.array([q.x, q.y, q.z, q.w])
+
+
+def main(args: list[str] | None = None) -> None:
+    rclpy.init(args=args)
+    node = None
+    try:
+        node = ControllerNode()
+        executor = SingleThreadedExecutor()
+        executor.add_node(node)
+        executor.spin()
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    except RCLError:
+        if rclpy.ok():
+            raise
+    except (ConfigError, HierarchySpecError) as err:
+        print(f"wbc_controller: {err}", flush=True)
+        raise SystemExit(2) from None
+    finally:
+        if node is not None:
+            node.destroy_node()
+        rclpy.try_shutdown()
+
+
+if __name__ == "__main__":
+    main()

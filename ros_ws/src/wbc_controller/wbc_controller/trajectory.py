@@ -1,0 +1,68 @@
+"""Time-parameterized tool-frame trajectories, interpolated inside the controller. ROS-free.
+
+Between two points the position follows a cubic Hermite spline through the points' positions and
+linear velocities, the orientation a geodesic (slerp) on SO(3); before the first point the
+trajectory holds the first pose, after the last one the last pose. So a planner that sends
+points at a few Hz, with jitter, produces a smooth reference at the control rate.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import numpy as np
+import pinocchio as pin
+
+
+class TrajectoryError(ValueError):
+    """A trajectory is invalid; the message says which point and why."""
+
+
+@dataclass(frozen=True)
+class TrajectoryPoint:
+    time: float  # absolute time [s] (controller clock)
+    position: np.ndarray  # (3,) [m]
+    quaternion: np.ndarray  # (4,) x, y, z, w (ROS order), unit
+    linear_velocity: np.ndarray  # (3,) [m/s]
+
+
+class CartesianTrajectory:
+    """Validated points in strictly increasing time; :meth:`pose` interpolates."""
+
+    def __init__(self, points: Sequence[TrajectoryPoint]) -> None:
+        if not points:
+            raise TrajectoryError("a trajectory needs at least one point")
+        for k, p in enumerate(points):
+            arrays = (p.position, p.quaternion, p.linear_velocity)
+            if not math.isfinite(p.time) or not all(np.all(np.isfinite(a)) for a in arrays):
+                raise TrajectoryError(f"points[{k}]: non-finite time, position, orientation or velocity")
+            if np.shape(p.position) != (3,) or np.shape(p.quaternion) != (4,) or np.shape(p.linear_velocity) != (3,):
+                raise TrajectoryError(f"points[{k}]: position (3,), quaternion (4,), velocity (3,) expected")
+            norm = float(np.linalg.norm(p.quaternion))
+            if abs(norm - 1.0) > 1e-3:
+                raise TrajectoryError(f"points[{k}]: quaternion norm {norm:.6f} is not 1")
+            if k and not p.time > points[k - 1].time:
+                raise TrajectoryError(f"points[{k}]: time {p.time} does not increase (previous {points[k - 1].time})")
+        self.times = np.array([p.time for p in points])
+        self.positions = np.array([p.position for p in points], dtype=float)
+        self.velocities = np.array([p.linear_velocity for p in points], dtype=float)
+        self.rotations = [pin.Quaternion(p.quaternion[3], *p.quaternion[:3]).normalized().matrix() for p in points]
+
+    def pose(self, t: float) -> pin.SE3:
+        """Desired pose at time ``t`` [s]."""
+        times = self.times
+        if t <= times[0]:
+            return pin.SE3(self.rotations[0], self.positions[0])
+        if t >= times[-1]:
+            return pin.SE3(self.rotations[-1], self.positions[-1])
+        k = int(np.searchsorted(times, t, side="right")) - 1
+        h = times[k + 1] - times[k]
+        s = (t - times[k]) / h
+        h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+        p = (h00 * self.positions[k] + h10 * h * self.velocities[k]
+             + h01 * self.positions[k + 1] + h11 * h * self.velocities[k + 1])
+        R0, R1 = self.rotations[k], self.rotations[k + 1]
+        R = R0 @ pin.exp3(s * pin.log3(R0.T @ R1))
+        return pin.SE3(R, p)

@@ -1,0 +1,343 @@
+"""The whole-body controller of Chapter 6 (Fig. 6.3), one call per control cycle. ROS-free.
+
+Composition:
+- the task hierarchy (Ch. 3 tasks in Ch. 4 null-space levels, :mod:`.hierarchy`) gives the
+  whole-body torque tau_h (n,) in y = (r, q);
+- its base part drives the admittance (5.1) whose velocity is the base command; the upper-body
+  torque adds gravity, the coupling compensation (5.14) with r_ddot from (5.15) and joint damping
+  (:class:`.compliance.AdmittanceImpedanceController`);
+- safety: per-joint torque saturation, base speed and acceleration limits, non-finite results are
+  never returned (:class:`NonFiniteOutput`), a hold command (gravity + damping, base at rest);
+- a hierarchy switch blends the old and the new hierarchy's torque with the cubic (4.68) over
+  the transition time, so the command has no jump (C^1 in time).
+
+Per-level storage functions: S_i = T_i + V_i with V_i the level's task potentials and
+T_i = 1/2 x_dot_i^T Lambda_i x_dot_i, Lambda_i = (J_i M^-1 J_i^T)^+ the level's task-space inertia;
+the mobile-base storage is (5.21). S_i_dot is the backward difference over the cycle.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+
+from .compliance import AdmittanceImpedanceController, AdmittanceParams
+from .hierarchy import HierarchyLevel, TaskHierarchy
+from .hierarchy.transition import TimedTransition
+from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
+from .model import ConfigError, RobotModel
+from .tasks import (
+    CartesianImpedance,
+    EndStops,
+    JointImpedance,
+    Manipulability,
+    SelfCollisionAvoidance,
+    TorsoWorkspace,
+)
+from .trajectory import CartesianTrajectory
+
+N_BASE = 3
+# stiffness-consistent projectors need a joint stiffness the hierarchy does not define (yet)
+NODE_PROJECTORS = ("successive_static", "successive_dynamic", "successive_acceleration",
+                   "augmented_static", "augmented_dynamic", "augmented_acceleration")
+
+
+class NonFiniteOutput(RuntimeError):
+    """The cycle produced NaN/Inf; the caller must hold its last safe command."""
+
+
+@dataclass(frozen=True)
+class ControllerConfig:
+    """Parameters of :class:`WholeBodyController` (declared once, validated here).
+
+    Attributes:
+        robot_yaml: robot description for :class:`RobotModel`.
+        admittance_mass: M_adm diagonal (x [kg], y [kg], yaw [kg m^2]) (5.1).
+        admittance_damping: D_adm diagonal ([kg/s], [kg/s], [kg m^2/s]) (5.1).
+        coupling_compensation: add M_qr r_ddot + C_qr r_dot (5.14).
+        joint_damping: upper-body joint damping D_qq [N m s/rad] (5.11).
+        torque_limit: per-joint torque saturation [N m] by joint name; missing joints use default_torque_limit.
+        default_torque_limit: [N m].
+        max_base_speed: (linear [m/s], angular [rad/s]) limits of the base command.
+        max_base_accel: (linear [m/s^2], angular [rad/s^2]) limits of the base command.
+        transition_time: hierarchy switch duration when a request gives none [s].
+    """
+
+    robot_yaml: Path
+    admittance_mass: tuple[float, float, float] = (150.0, 150.0, 30.0)
+    admittance_damping: tuple[float, float, float] = (600.0, 600.0, 120.0)
+    coupling_compensation: bool = True
+    joint_damping: float = 2.0
+    torque_limit: dict[str, float] = field(default_factory=dict)
+    default_torque_limit: float = 100.0
+    max_base_speed: tuple[float, float] = (0.6, 0.8)
+    max_base_accel: tuple[float, float] = (1.0, 2.0)
+    transition_time: float = 0.5
+
+    def __post_init__(self) -> None:
+        for key in ("admittance_mass", "admittance_damping", "max_base_speed", "max_base_accel"):
+            vals = getattr(self, key)
+            if not all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in vals):
+                raise ConfigError(key, f"all values must be finite and > 0, got {vals}")
+        for key in ("joint_damping", "default_torque_limit", "transition_time"):
+            v = getattr(self, key)
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
+                raise ConfigError(key, f"must be finite and >= 0, got {v!r}")
+        for name, v in self.torque_limit.items():
+            if not (math.isfinite(v) and v > 0):
+                raise ConfigError(f"torque_limit.{name}", f"must be finite and > 0, got {v!r}")
+
+
+@dataclass(frozen=True)
+class TaskReport:
+    name: str
+    type: str
+    level: int
+    activation: float
+    error_norm: float
+    potential: float
+    projected_torque_ratio: float
+
+
+@dataclass(frozen=True)
+class LevelStorageReport:
+    name: str
+    storage: float
+    storage_rate: float
+    kinetic: float
+    potential: float
+
+
+@dataclass(frozen=True)
+class ControlOutput:
+    """One cycle's result. Torques by motor joint [N m]; base twist in the base frame."""
+
+    torques: dict[str, float]
+    base_twist: tuple[float, float, float]  # (vx [m/s], vy [m/s], wz [rad/s]) in the base frame
+    tasks: tuple[TaskReport, ...]
+    levels: tuple[LevelStorageReport, ...]
+    mobile_base: LevelStorageReport
+    tool_poses: dict[str, pin.SE3]  # Cartesian task name -> world pose of its frame
+    tool_wrenches: dict[str, np.ndarray]  # Cartesian task name -> commanded (6,) in the tool frame
+    transition_progress: float
+    saturated: int  # number of saturated torques
+
+
+@dataclass
+class _Active:
+    spec: HierarchySpecData
+    hierarchy: TaskHierarchy
+    levels: list[list[tuple[TaskSpecData, object]]]  # per level: (spec, task object)
+
+
+class WholeBodyController:
+    """Fig. 6.3 controller over a :class:`RobotModel`; see the module docstring."""
+
+    def __init__(self, config: ControllerConfig, spec: HierarchySpecData) -> None:
+        self.config = config
+        self.robot = RobotModel.from_yaml(config.robot_yaml)
+        self.motor_joints = tuple(self.robot.joint_names[N_BASE:])
+        self.tau_max = np.array([config.torque_limit.get(j, config.default_torque_limit) for j in self.motor_joints])
+        self.admittance = AdmittanceImpedanceController(
+            AdmittanceParams(mass=config.admittance_mass, damping=config.admittance_damping),
+            compensate=config.coupling_compensation,
+        )
+        self.D_qq = np.eye(len(self.motor_joints)) * config.joint_damping
+        self._active = self.build(spec)
+        self._previous: _Active | None = None
+        self._blend: TimedTransition | None = None
+        self._trajectories: dict[str, CartesianTrajectory] = {}
+        self._targets_set = False
+        self._last_storage: dict[str, float] = {}
+        self._last_cmd = np.zeros(3)
+
+    # ------------------------------------------------------------------ hierarchy
+    @property
+    def spec(self) -> HierarchySpecData:
+        return self._active.spec
+
+    def build(self, spec: HierarchySpecData) -> _Active:
+        """Build the task objects of ``spec``; raises HierarchySpecError naming the key path."""
+        if spec.projector_type not in NODE_PROJECTORS:
+            raise HierarchySpecError("projector_type", f"{spec.projector_type!r} is not supported by the "
+                                     f"whole-body controller; valid: {list(NODE_PROJECTORS)}")
+        levels = []
+        for i, lvl in enumerate(spec.levels):
+            tasks = []
+            for j, t in enumerate(lvl.tasks):
+                try:
+                    tasks.append((t, self._make_task(t)))
+                except ConfigError as err:
+                    raise HierarchySpecError(f"levels[{i}].tasks[{j}]", str(err)) from None
+            levels.append(tasks)
+        return _Active(spec, TaskHierarchy(spec.projector_type), levels)
+
+    def _make_task(self, t: TaskSpecData):
+        r, p = self.robot, dict(t.parameters)
+        xi = t.damping_ratio[0] if t.damping_ratio else 0.7
+        joints = list(t.joints) if t.joints else None
+        if t.type == "cartesian_impedance":
+            k = t.stiffness or (500.0, 500.0, 500.0, 30.0, 30.0, 30.0)
+            limits = (None, None)
+            if t.force_min:
+                lo, hi = np.array(t.force_min), np.array(t.force_max)
+                limits = (np.stack([lo[:3], hi[:3]], axis=1), np.stack([lo[3:], hi[3:]], axis=1))
+            return CartesianImpedance(r, t.frame, k[:3], k[3:], xi, limits[0], limits[1], name=t.name)
+        if t.type == "joint_impedance":
+            k = t.stiffness[0] if len(t.stiffness) == 1 else (np.array(t.stiffness) if t.stiffness else 50.0)
+            return JointImpedance(r, joints or "all", k, xi, name=t.name)
+        if t.type == "end_stops":
+            return EndStops(r, joints, t.stiffness[0] if t.stiffness else 100.0, p.get("margin", 0.1), xi, name=t.name)
+        if t.type == "manipulability":
+            return Manipulability(r, t.frame, joints or "all", p.get("threshold", 0.05), p.get("gain", 50.0), xi,
+                                  name=t.name)
+        if t.type == "self_collision":
+            return SelfCollisionAvoidance(r, p.get("d0", 0.15), p.get("f_max", 25.0), xi if t.damping_ratio else 1.0,
+                                          name=t.name)
+        if t.type == "torso_workspace":
+            lim2, lim3 = p.get("tau2_limit", 140.0), p.get("tau3_limit", 140.0)
+            return TorsoWorkspace(r, p.get("d0", 0.1), p.get("f_max", 50.0), xi if t.damping_ratio else 0.3,
+                                  p.get("load_force", 0.0), p.get("load_angle", math.pi / 2), (-lim2, lim2),
+                                  (-lim3, lim3), name=t.name)
+        raise HierarchySpecError("type", f"unknown task type {t.type!r}")  # validate() prevents this
+
+    def set_hierarchy(self, spec: HierarchySpecData, now: float, transition_time: float | None = None) -> str:
+        """Switch to ``spec`` (validated) blending over ``transition_time`` [s]; returns a summary."""
+        new = self.build(spec)
+        T = self.config.transition_time if transition_time is None or transition_time <= 0 else transition_time
+        self._previous, self._active = self._active, new
+        self._blend = TimedTransition(now, T, 0.0, 1.0)
+        self._targets_set = False  # targets of the new Cartesian tasks start at the current poses
+        n_tasks = len(spec.task_names())
+        return f"switching to {spec.name!r} ({len(spec.levels)} levels, {n_tasks} tasks) over {T:.3f} s"
+
+    def cartesian_tasks(self) -> dict[str, CartesianImpedance]:
+        return {t.name: obj for lvl in self._active.levels for t, obj in lvl if isinstance(obj, CartesianImpedance)}
+
+    def set_trajectory(self, task: str, trajectory: CartesianTrajectory) -> None:
+        """Drive the target of Cartesian task ``task`` by ``trajectory`` (interpolated every cycle)."""
+        if task not in self.cartesian_tasks():
+            raise HierarchySpecError("task", f"{task!r} is not a Cartesian task of the running hierarchy; "
+                                     f"valid: {sorted(self.cartesian_tasks())}")
+        self._trajectories[task] = trajectory
+
+    # ------------------------------------------------------------------ cycle
+    def generalized(self, positions: dict[str, float], velocities: dict[str, float],
+                    base_pose: tuple[float, float, float], base_twist: tuple[float, float, float]):
+        """y, y_dot from joint states and odometry (base twist in the base frame)."""
+        x, yy, yaw = base_pose
+        y = self.robot.y_from_positions({**positions, "base_x": x, "base_y": yy, "base_yaw": yaw})
+        c, s = math.cos(yaw), math.sin(yaw)
+        vx, vy, wz = base_twist
+        y_dot = self.robot.y_from_positions({**velocities, "base_x": c * vx - s * vy, "base_y": s * vx + c * vy,
+                                             "base_yaw": wz})
+        return y, y_dot
+
+    def _evaluate(self, active: _Active, state, extras: dict):
+        levels, potentials = [], []
+        for i, tasks in enumerate(active.levels):
+            evals = [obj.evaluate(state) for _, obj in tasks]
+            levels.append(HierarchyLevel.stack([HierarchyLevel.from_task(e) for e in evals],
+                                               name=active.spec.levels[i].name))
+            potentials.append(sum(e.potential for e in evals))
+            extras.setdefault("evals", []).append((i, tasks, evals))
+        result = active.hierarchy.evaluate(levels, state.M)
+        return result, levels, potentials
+
+    def compute(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float) -> ControlOutput:
+        """One control cycle at time ``t`` [s] with period ``dt`` [s]. Raises NonFiniteOutput."""
+        state = self.robot.state(y, y_dot)
+        if not self._targets_set:  # new hierarchy or recovery: springs start relaxed at the current state
+            for lvl in self._active.levels:
+                for _, task in lvl:
+                    if isinstance(task, CartesianImpedance):
+                        task.set_target_from_state(state)
+                    elif isinstance(task, JointImpedance):
+                        task.set_target(np.asarray(y)[task.idx])
+            self._targets_set = True
+        for name, traj in self._trajectories.items():
+            task = self.cartesian_tasks().get(name)
+            if task is not None:
+                task.set_target(traj.pose(t))
+        extras: dict = {}
+        result, levels, potentials = self._evaluate(self._active, state, extras)
+        tau_h = np.array(result.tau)
+        progress = 1.0
+        if self._blend is not None and self._previous is not None:
+            progress = self._blend.value(t)
+            if progress >= 1.0:
+                self._previous = self._blend = None
+            else:
+                old, _, _ = self._evaluate(self._previous, state, {})
+                tau_h = (1.0 - progress) * np.array(old.tau) + progress * tau_h
+        out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, float(sum(potentials)), self.D_qq, dt)
+        tau = np.array(out.tau_q)
+        saturated = int(np.count_nonzero(np.abs(tau) > self.tau_max))
+        tau = np.clip(tau, -self.tau_max, self.tau_max)
+        twist = self._limit_base(np.array(out.base_velocity_command), y[2], dt)
+        if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(twist))):
+            raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
+        return self._report(state, result, levels, potentials, extras["evals"], tau, twist, out, progress,
+                            saturated, t, dt)
+
+    def _limit_base(self, v_world: np.ndarray, yaw: float, dt: float) -> tuple[float, float, float]:
+        c, s = math.cos(yaw), math.sin(yaw)
+        v = np.array([c * v_world[0] + s * v_world[1], -s * v_world[0] + c * v_world[1], v_world[2]])
+        lin, ang = self.config.max_base_speed
+        speed = math.hypot(v[0], v[1])
+        if speed > lin:
+            v[:2] *= lin / speed
+        v[2] = float(np.clip(v[2], -ang, ang))
+        a_lin, a_ang = self.config.max_base_accel
+        dv = v - self._last_cmd
+        dv_lin = math.hypot(dv[0], dv[1])
+        if dv_lin > a_lin * dt:
+            dv[:2] *= a_lin * dt / dv_lin
+        dv[2] = float(np.clip(dv[2], -a_ang * dt, a_ang * dt))
+        self._last_cmd = self._last_cmd + dv
+        return tuple(float(x) for x in self._last_cmd)
+
+    def _report(self, state, result, levels, potentials, evals, tau, twist, out, progress, saturated, t, dt):
+        tasks, tool_poses, tool_wrenches = [], {}, {}
+        for i, specs_objs, level_evals in evals:
+            for (spec, obj), e in zip(specs_objs, level_evals):
+                act = 1.0 if e.activation is None else (float(np.max(e.activation)) if e.activation.size else 0.0)
+                tasks.append(TaskReport(spec.name, spec.type, i, act, float(e.error_norm), float(e.potential),
+                                        float(result.ratios[i])))
+                if isinstance(obj, CartesianImpedance):
+                    tool_poses[spec.name] = state.frame_pose(obj.frame_id)
+                    tool_wrenches[spec.name] = np.array(e.F)
+        reports = []
+        for i, (lvl, V) in enumerate(zip(levels, potentials)):
+            T = 0.0
+            if lvl.dim:
+                Minv_JT = state.M_inv @ lvl.J.T
+                x_dot = lvl.J @ state.y_dot
+                T = 0.5 * float(x_dot @ np.linalg.pinv(lvl.J @ Minv_JT, rcond=1e-8) @ x_dot)
+            reports.append(self._storage_report(self._active.spec.levels[i].name, T, V, dt))
+        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, dt, rate=out.storage_rate)
+        torques = dict(zip(self.motor_joints, (float(v) for v in tau)))
+        return ControlOutput(torques, twist, tuple(tasks), tuple(reports), mobile, tool_poses, tool_wrenches,
+                             progress, saturated)
+
+    def _storage_report(self, name, kinetic, potential, dt, rate=None) -> LevelStorageReport:
+        S = kinetic + potential
+        if rate is None:
+            last = self._last_storage.get(name)
+            rate = 0.0 if last is None else (S - last) / dt
+        self._last_storage[name] = S
+        return LevelStorageReport(name, float(S), float(rate), float(kinetic), float(potential))
+
+    def hold(self, y: np.ndarray, y_dot: np.ndarray, damping: float) -> dict[str, float]:
+        """Safe command: gravity compensation and joint damping [N m s/rad]; the base stops."""
+        state = self.robot.state(y, y_dot)
+        tau = np.array(state.g[N_BASE:]) - damping * np.asarray(y_dot)[N_BASE:]
+        tau = np.clip(tau, -self.tau_max, self.tau_max)
+        self.admittance.admittance.reset()
+        self._last_cmd = np.zeros(3)
+        self._targets_set = False  # on recovery, targets restart at the then current poses
+        return dict(zip(self.motor_joints, (float(v) for v in tau)))

@@ -1,0 +1,207 @@
+"""wbc_controller node with the real justin_sim node over DDS (both from their entry scripts)."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+import pytest
+from ros_graph import REPO_ROOT, entry_script
+from sim_helpers import stamp_s, start_sim
+
+pytestmark = [pytest.mark.node, pytest.mark.timeout(180)]
+
+STATE_TIMEOUT = 0.05  # [s] controller watchdog
+
+
+def start_controller(launch, graph, *params: str):
+    args = ["--ros-args", "--params-file", str(REPO_ROOT / "config" / "controller.yaml"), "-p", f"state_timeout:={STATE_TIMEOUT}",
+            "-p", "publish_decimation:=5", *params]
+    proc = launch(entry_script("wbc_controller", "controller_node"), *args)
+    graph.wait_for_node("/wbc_controller", timeout=40.0, process=proc)
+    return proc
+
+
+def lockstep_sim(launch, graph):
+    return start_sim(launch, graph, "--ros-args", "-p", "mode:=lockstep", "-p", "lockstep_timeout:=2.0",
+                     "-p", "scene:=empty", "-p", "aux_decimation:=5")
+
+
+def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
+    """Sec. 6.2 experiment #1: Delta x = 0.2 m, k_tra = 500 N/m (config/hierarchies/justin_default.yaml)."""
+    from geometry_msgs.msg import PoseStamped
+    from wbc_msgs.msg import CartesianTrajectory, CartesianTrajectoryPoint
+
+    truth: list = []
+    commanded: list = []
+    graph.node.create_subscription(PoseStamped, "/tool_poses/right", truth.append, 100)
+    graph.node.create_subscription(PoseStamped, "/wbc/tcp_pose/right_tcp", commanded.append, 100)
+    pub = graph.node.create_publisher(CartesianTrajectory, "/cartesian_trajectory", 10)
+    start_controller(launch, graph)
+    lockstep_sim(launch, graph)
+    graph.spin_until(lambda: len(truth) > 100 and commanded, 60.0, "0.5 s of closed-loop lockstep")
+    p0 = truth[-1].pose.position
+    start = np.array([p0.x, p0.y, p0.z])
+    goal = start + np.array([0.2, 0.0, 0.0])
+    t_step = stamp_s(truth[-1].header.stamp)
+    traj = CartesianTrajectory(task="right_tcp")
+    point = CartesianTrajectoryPoint()
+    point.pose.position.x, point.pose.position.y, point.pose.position.z = (float(v) for v in goal)
+    point.pose.orientation = commanded[-1].pose.orientation  # keep the orientation
+    traj.points = [point]
+    pub.publish(traj)
+    graph.spin_until(lambda: stamp_s(truth[-1].header.stamp) > t_step + 1.5, 90.0, "1.5 s after the step")
+
+    t = np.array([stamp_s(m.header.stamp) for m in truth]) - t_step
+    p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in truth])
+    err = np.linalg.norm(p - goal, axis=1)
+    after = t > 0.05
+    e_half = err[after & (t <= 0.5)][-1]
+    e_end = err[t > 1.4].mean()
+    print(f"TCP error: start 0.200 m, at 0.5 s {e_half:.4f} m, final {e_end:.4f} m, "
+          f"overshoot {max(0.0, (p[after, 0] - goal[0]).max()):.4f} m")
+    assert e_end < 0.03  # PD impedance: a small steady-state error remains (Sec. 6.2)
+    assert abs(e_half - e_end) < 0.01  # settled within 0.5 s (Fig. 6.4)
+
+
+def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from justin_sim import SimConfig, Simulator
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import JointState
+
+    sim = Simulator(SimConfig(scene="robot"))  # a realistic state to publish ourselves
+    s = sim.state(include_tools=False)
+    pub_js = graph.node.create_publisher(JointState, "/joint_states", 10)
+    pub_odom = graph.node.create_publisher(Odometry, "/odom", 10)
+    cmds: list = []
+    errors: list = []
+
+    def on_cmd(msg):
+        cmds.append((time.monotonic(), stamp_s(msg.header.stamp)))
+
+    def on_diag(msg):
+        if msg.status[0].name == "wbc_controller" and msg.status[0].level == DiagnosticStatus.ERROR:
+            errors.append((time.monotonic(), msg.status[0].message))
+
+    graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
+    graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
+    start_controller(launch, graph)
+    graph.spin_until(lambda: pub_js.get_subscription_count() and pub_odom.get_subscription_count(), 20.0,
+                     "the controller's subscriptions")
+
+    def publish_states(k0: int, n: int) -> float:
+        last = 0.0
+        for k in range(k0, k0 + n):
+            sec, nsec = divmod(k * 1_000_000, 1_000_000_000)
+            js = JointState(name=list(s.joint_names), position=[float(v) for v in s.position],
+                            velocity=[0.0] * len(s.joint_names), effort=[0.0] * len(s.joint_names))
+            js.header.stamp.sec, js.header.stamp.nanosec = sec, nsec
+            od = Odometry()
+            od.header.stamp = js.header.stamp
+            od.pose.pose.orientation.w = 1.0
+            pub_js.publish(js)
+            pub_odom.publish(od)
+            last = time.monotonic()
+            graph.spin_for(0.005)
+        return last
+
+    last = publish_states(1, 100)
+    graph.spin_until(lambda: len(cmds) >= 50, 10.0, "commands for the published states")
+    n_before = len(cmds)
+    graph.spin_until(lambda: bool(errors), 5.0, "the watchdog ERROR")
+    delay = errors[0][0] - last
+    holds = [c for c in cmds[n_before - 1:] if c[0] > last]
+    print(f"watchdog: ERROR {delay * 1e3:.1f} ms after the last state (timeout {STATE_TIMEOUT * 1e3:.0f} ms)")
+    assert "watchdog" in errors[0][1]
+    assert STATE_TIMEOUT <= delay < STATE_TIMEOUT + 0.010 + 0.010  # timeout + 10 ms (+ DDS/scheduling slack)
+    assert holds and holds[0][1] == pytest.approx(0.1)  # the hold command, stamped with the last state
+    # recovery: while states flow again, commands come back and no ERROR is reported
+    t_resume = time.monotonic()
+    t_end = publish_states(1000, 200)
+    graph.spin_until(lambda: cmds[-1][1] > 1.19, 10.0, "commands for the new states")
+    assert not [e for e in errors if t_resume + 0.3 < e[0] < t_end]
+    assert len([c for c in cmds if c[0] > t_resume]) >= 150
+
+
+BAD_HIERARCHIES = {
+    "empty hierarchy": ({"levels": []}, "at least one level"),
+    "empty level": ({"levels": [{"name": "l1", "tasks": []}]}, "has no tasks"),
+    "unknown task type": ({"type": "teleport"}, "unknown task type"),
+    "unknown frame": ({"frame": "no_such_frame"}, "no_such_frame"),
+    "negative stiffness": ({"stiffness": [500, 500, -1, 50, 50, 50]}, "stiffness[2]"),
+    "NaN stiffness": ({"stiffness": [500, 500, math.nan, 50, 50, 50]}, "NaN"),
+    "wrong stiffness size": ({"stiffness": [500, 500]}, "2 values"),
+    "negative damping": ({"damping_ratio": [-0.5]}, "damping_ratio"),
+    "limits without 0": ({"force_min": [1] * 6, "force_max": [10] * 6}, "must contain 0"),
+    "unknown projector": ({"projector_type": "magic"}, "projector_type"),
+    "duplicate task names": ({"duplicate": True}, "duplicate task name"),
+    "unknown joint": ({"type": "joint_impedance", "frame": "", "stiffness": [10.0], "joints": ["elbow_99"]},
+                      "elbow_99"),
+}
+
+
+def _bad_request(change: dict):
+    from diagnostic_msgs.msg import KeyValue  # noqa: F401 - message module import check
+    from wbc_msgs.msg import HierarchySpec, LevelSpec, TaskSpec
+    from wbc_msgs.srv import SetHierarchy
+
+    task = TaskSpec(name="right_tcp", type="cartesian_impedance", frame="right_tcp",
+                    stiffness=[500.0, 500.0, 500.0, 50.0, 50.0, 50.0], damping_ratio=[0.7])
+    for key in ("type", "frame", "stiffness", "damping_ratio", "force_min", "force_max", "joints"):
+        if key in change:
+            setattr(task, key, [float(v) for v in change[key]] if key not in ("type", "frame", "joints")
+                    else change[key])
+    spec = HierarchySpec(name="bad", projector_type=change.get("projector_type", "augmented_dynamic"),
+                         levels=[LevelSpec(name="l1", tasks=[task, task] if change.get("duplicate") else [task])])
+    if "levels" in change:
+        spec.levels = [LevelSpec(name=lv["name"], tasks=[]) for lv in change["levels"]]
+    return SetHierarchy.Request(hierarchy=spec, transition_time=0.2)
+
+
+def test_malformed_requests_are_rejected_while_the_running_hierarchy_goes_on(launch, graph):
+    from geometry_msgs.msg import PoseStamped
+    from wbc_msgs.msg import CartesianTrajectory, CartesianTrajectoryPoint, HierarchyState
+    from wbc_msgs.srv import SetHierarchy
+
+    states: list = []
+    poses: list = []
+    graph.node.create_subscription(HierarchyState, "/hierarchy_state", states.append, 50)
+    graph.node.create_subscription(PoseStamped, "/tool_poses/right", poses.append, 50)
+    start_controller(launch, graph)
+    lockstep_sim(launch, graph)
+    client = graph.node.create_client(SetHierarchy, "/set_hierarchy")
+    graph.spin_until(lambda: client.service_is_ready() and states and poses, 40.0, "the controller running")
+    p_before = poses[-1].pose.position
+    for what, (change, expected) in BAD_HIERARCHIES.items():
+        future = client.call_async(_bad_request(change))
+        graph.spin_until(future.done, 10.0, f"the answer to the {what} request")
+        res = future.result()
+        assert not res.accepted, what
+        assert expected in res.reason, f"{what}: {res.reason}"
+    # malformed trajectories: rejected (counted in /diagnostics), nothing moves
+    pub = graph.node.create_publisher(CartesianTrajectory, "/cartesian_trajectory", 10)
+    graph.spin_until(lambda: pub.get_subscription_count() > 0, 10.0, "the trajectory subscription")
+    bad_trajs = []
+    for task, quat_w, times in [("no_such_task", 1.0, [1]), ("right_tcp", 3.0, [1]), ("right_tcp", 1.0, [2, 1])]:
+        tr = CartesianTrajectory(task=task)
+        for sec in times:
+            pt = CartesianTrajectoryPoint()
+            pt.time_from_start.sec = sec
+            pt.pose.position.x = 5.0
+            pt.pose.orientation.w = quat_w
+            tr.points.append(pt)
+        bad_trajs.append(tr)
+    nan_traj = CartesianTrajectory(task="right_tcp", points=[CartesianTrajectoryPoint()])
+    nan_traj.points[0].pose.position.y = math.nan
+    nan_traj.points[0].pose.orientation.w = 1.0
+    for tr in [*bad_trajs, nan_traj, CartesianTrajectory(task="right_tcp")]:
+        pub.publish(tr)
+    n0 = len(states)
+    graph.spin_until(lambda: len(states) > n0 + 20, 30.0, "the controller to keep running")
+    assert {s.name for s in states} == {"justin_default"}
+    assert all(s.transition_progress == 1.0 for s in states)
+    p_after = poses[-1].pose.position
+    moved = math.dist((p_before.x, p_before.y, p_before.z), (p_after.x, p_after.y, p_after.z))
+    assert moved < 0.005, f"the TCP moved {moved * 1e3:.1f} mm"

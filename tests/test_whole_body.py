@@ -1,0 +1,84 @@
+"""The ROS-free whole-body controller: hierarchy specifications, trajectories, smooth switches."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+from wbc_controller.hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
+from wbc_controller.trajectory import CartesianTrajectory, TrajectoryError, TrajectoryPoint
+from wbc_controller.whole_body import ControllerConfig, WholeBodyController
+
+pytestmark = pytest.mark.timeout(120)
+
+ROOT = Path(__file__).resolve().parents[1]
+DEFAULT = ROOT / "config" / "hierarchies" / "justin_default.yaml"
+
+
+def test_default_hierarchy_loads_and_bad_files_name_the_key(tmp_path):
+    spec = load_hierarchy(DEFAULT)
+    assert spec.levels[0].name == "safety_and_task_execution"
+    assert "right_tcp" in spec.task_names()
+    bad = tmp_path / "bad.yaml"
+    bad.write_text("name: x\nlevels:\n  - name: l1\n    tasks:\n      - {name: a, type: cartesian_impedance, "
+                   "frame: right_tcp, stifness: [1]}\n")
+    with pytest.raises(HierarchySpecError, match=r"bad.yaml: levels\[0\].tasks\[0\].stifness: unknown key"):
+        load_hierarchy(bad)
+    with pytest.raises(HierarchySpecError, match="unknown parameter for self_collision"):
+        spec_from_mapping({"levels": [{"tasks": [{"name": "c", "type": "self_collision",
+                                                  "parameters": {"d_zero": 0.1}}]}]})
+    with pytest.raises(HierarchySpecError, match="valid types"):
+        spec_from_mapping({"levels": [{"tasks": [{"name": "c", "type": "hover"}]}]})
+
+
+def _point(t, x, v=(0.0, 0.0, 0.0), quat=(0.0, 0.0, 0.0, 1.0)):
+    return TrajectoryPoint(t, np.array([x, 0.0, 1.0]), np.array(quat, dtype=float), np.array(v, dtype=float))
+
+
+def test_trajectory_interpolates_through_its_points_smoothly():
+    q90 = (0.0, 0.0, math.sin(math.pi / 4), math.cos(math.pi / 4))  # 90 deg about z
+    traj = CartesianTrajectory([_point(1.0, 0.0), _point(2.0, 1.0, quat=q90), _point(3.0, 1.0)])
+    assert traj.pose(0.0).translation[0] == pytest.approx(0.0)  # holds before the start
+    assert traj.pose(2.0).translation[0] == pytest.approx(1.0)
+    assert traj.pose(1.5).translation[0] == pytest.approx(0.5)  # zero knot velocities: smoothstep midpoint
+    angle = np.linalg.norm(pin.log3(traj.pose(1.5).rotation))
+    assert angle == pytest.approx(math.pi / 4, abs=1e-9)  # geodesic halfway
+    xs = np.array([traj.pose(t).translation[0] for t in np.linspace(0.9, 3.1, 2201)])
+    assert np.max(np.abs(np.diff(xs))) < 2e-3  # continuous; at most 1.5 m/s * 1 ms
+    with pytest.raises(TrajectoryError, match="does not increase"):
+        CartesianTrajectory([_point(1.0, 0.0), _point(1.0, 1.0)])
+    with pytest.raises(TrajectoryError, match="quaternion norm"):
+        CartesianTrajectory([_point(1.0, 0.0, quat=(0, 0, 0, 2))])
+    with pytest.raises(TrajectoryError, match="non-finite"):
+        CartesianTrajectory([_point(math.nan, 0.0)])
+
+
+def test_hierarchy_switch_has_no_torque_jump():
+    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml", coupling_compensation=False)
+    ctl = WholeBodyController(config, load_hierarchy(DEFAULT))
+    y = ctl.robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "left_arm_2": 0.4, "right_arm_2": -0.4,
+                                    "left_arm_4": 1.0, "right_arm_4": -1.0})
+    y_dot = np.zeros_like(y)
+    dt = 0.001
+    ctl.compute(y, y_dot, 0.0, dt)
+    task = ctl.cartesian_tasks()["right_tcp"]
+    target = task.target
+    task.set_target(pin.SE3(target.rotation, target.translation + np.array([0.05, 0.0, 0.0])))
+    tau_a = np.array(list(ctl.compute(y, y_dot, 0.001, dt).torques.values()))
+    # the new hierarchy: the right TCP task only, much stiffer
+    other = spec_from_mapping({"name": "stiff", "projector_type": "augmented_static", "levels": [{"tasks": [
+        {"name": "right_tcp", "type": "cartesian_impedance", "frame": "right_tcp",
+         "stiffness": [2000, 2000, 2000, 100, 100, 100]}]}]})
+    T = 0.2
+    ctl.set_hierarchy(other, 0.002, T)
+    taus = [np.array(list(ctl.compute(y, y_dot, 0.002 + k * dt, dt).torques.values())) for k in range(400)]
+    tau_b = taus[-1]
+    jump = np.linalg.norm(tau_b - tau_a)
+    steps = np.linalg.norm(np.diff(np.vstack([tau_a, *taus]), axis=0), axis=1)
+    print(f"hierarchy switch: |tau_b - tau_a| = {jump:.2f} Nm, largest step per cycle {steps.max():.4f} Nm")
+    assert jump > 1.0  # the two hierarchies really command different torques
+    assert steps.max() <= 1.5 * jump * dt / T * 1.05  # the cubic (4.68): peak rate 1.5 / T
+    assert ctl.spec.name == "stiff"
