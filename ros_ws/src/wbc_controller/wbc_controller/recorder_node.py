@@ -143,11 +143,23 @@ class RecorderNode(Node):
             st = _TopicStats()
             self.stats[topic] = st
             events = SubscriptionEventCallbacks(message_lost=lambda e, st=st: self._on_lost(st, e))
-            self._subs.append(
-                self.create_subscription(
-                    _type_class(msgtype), topic, self._make_callback(rec, st), qos, raw=True, event_callbacks=events
-                )
-            )
+            on_message = self._make_callback(rec, st)
+            sub = self.create_subscription(_type_class(msgtype), topic, on_message, qos, raw=True, event_callbacks=events)
+            self._subs.append((sub, on_message))
+
+    def drain(self) -> int:
+        """Write every message already waiting in the subscriptions' queues; returns how many.
+
+        The executor pays a wait-set round per callback (~0.1 ms here), too much for the stack's
+        ~6000 messages/s; taking the queued messages directly after each wake-up batches them.
+        """
+        n = 0
+        for sub, on_message in self._subs:
+            with sub.handle:
+                while (taken := sub.handle.take_message(sub.msg_type, True)) is not None:
+                    on_message(*taken)
+                    n += 1
+        return n
 
     def _fail(self, topic: str, reason: str) -> None:
         self.errors[topic] = reason
@@ -194,7 +206,9 @@ class RecorderNode(Node):
         for topic in self.wanted:
             rec = self.writer.topics.get(topic)
             if rec is not None:
-                lines.append(f"{topic:<28} {rec.msgtype:<36} {rec.count:>9} {drops.get(topic, 0):>8}")
+                st = self.stats[topic]
+                lines.append(f"{topic:<28} {rec.msgtype:<36} {rec.count:>9} {drops.get(topic, 0):>8}"
+                             f"  (gaps {st.gaps}, lost events {st.lost_events})")
             else:
                 lines.append(f"{topic:<28} {'(' + self.errors.get(topic, 'no publisher seen') + ')':<36}")
         return "\n".join(lines)
@@ -220,7 +234,9 @@ def main(args: list[str] | None = None) -> None:
         node = RecorderNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
+        while rclpy.ok():
+            executor.spin_once(timeout_sec=0.1)  # timers, events, and a wake-up on new messages
+            node.drain()
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     except BagError as err:

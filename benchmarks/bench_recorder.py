@@ -1,0 +1,94 @@
+#!/usr/bin/env python3
+"""Benchmark of the recorder: CPU load and drops while recording the stack's topic set at 1 kHz.
+
+    source scripts/env.sh && python benchmarks/bench_recorder.py [--seconds 10]
+
+The simulator node runs in real time (1 kHz /clock, /joint_states, /odom; tool poses and
+wrenches at 100 Hz), and this process publishes the controller's topics (/joint_effort_command,
+/cmd_vel, /storage_functions, /hierarchy_state) at 1 kHz. The recorder's CPU time comes from
+/proc/<pid>/stat; drops from its own count (publisher sequence gaps, message-lost events).
+Prints one table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import re
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds
+
+
+def cpu_seconds(pid: int) -> float:
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--seconds", type=float, default=10.0, help="recording window [s]")
+    args = parser.parse_args()
+    isolate_dds()
+    import interface_samples as samples
+    from geometry_msgs.msg import TwistStamped
+    from sensor_msgs.msg import JointState
+    from wbc_msgs.msg import HierarchyState, StorageFunctions
+
+    graph = TestGraph("bench_recorder")
+    pubs = {
+        "/joint_effort_command": (graph.node.create_publisher(JointState, "/joint_effort_command", 100),
+                                  JointState(name=[f"j{i}" for i in range(17)], effort=[0.0] * 17)),
+        "/cmd_vel": (graph.node.create_publisher(TwistStamped, "/cmd_vel", 100), TwistStamped()),
+        "/storage_functions": (graph.node.create_publisher(StorageFunctions, "/storage_functions", 100),
+                               samples.storage_functions()),
+        "/hierarchy_state": (graph.node.create_publisher(HierarchyState, "/hierarchy_state", 100),
+                             samples.hierarchy_state()),
+    }
+    with tempfile.TemporaryDirectory() as tmp:
+        logs = Path(tmp)
+        sim = NodeProcess(entry_script("justin_sim", "sim_node"),
+                          ["--ros-args", "-p", "mode:=realtime", "-p", "publish_rate:=1000.0"],
+                          log_path=logs / "sim.log")
+        rec = NodeProcess(entry_script("wbc_controller", "recorder"),
+                          ["--ros-args", "-p", f"output_dir:={tmp}", "-p", "run:=bench"], log_path=logs / "rec.log")
+        try:
+            graph.wait_for_node("/justin_sim", 30.0, sim)
+            graph.wait_for_node("/recorder", 30.0, rec)
+            graph.spin_until(lambda: all(p.get_subscription_count() for p, _ in pubs.values()), 20.0, "recorder")
+            graph.spin_for(1.0)
+            c0, t0 = cpu_seconds(rec.proc.pid), time.monotonic()
+            sent, next_t = 0, time.monotonic()
+            while time.monotonic() - t0 < args.seconds:
+                for pub, msg in pubs.values():
+                    pub.publish(msg)
+                sent += 1
+                next_t += 0.001
+                graph.executor.spin_once(timeout_sec=max(0.0, next_t - time.monotonic()))
+            wall = time.monotonic() - t0
+            cpu = cpu_seconds(rec.proc.pid) - c0
+            graph.spin_for(1.0)
+        finally:
+            rec.stop()
+            sim.stop()
+        out = rec.output()
+    rows = re.findall(r"^(/\S+)\s+(\S+)\s+(\d+)\s+(\d+)", out, flags=re.M)
+    total = sum(int(r[2]) for r in rows)
+    dropped = sum(int(r[3]) for r in rows)
+    print(f"\nrecorder, {len(rows)} topics, {args.seconds:.0f} s window ({time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores)")
+    print(f"{'metric':<44} {'value':>12}")
+    print(f"{'messages recorded (whole run)':<44} {total:>12}")
+    print(f"{'messages dropped (sequence gaps + lost)':<44} {dropped:>12}")
+    print(f"{'controller-topic rate published [Hz]':<44} {sent / wall:>12.0f}")
+    print(f"{'recorder CPU [% of one core]':<44} {100 * cpu / wall:>12.1f}")
+    for topic, msgtype, count, drop in rows:
+        print(f"  {topic:<32} {msgtype:<36} {count:>8} {drop:>6}")
+
+
+if __name__ == "__main__":
+    main()
