@@ -83,7 +83,7 @@ def main() -> None:
     print(f"\nrecorder, {len(rows)} topics, {args.seconds:.0f} s window ({time.strftime('%Y-%m-%d')}, {os.cpu_count()} cores)")
     print(f"{'metric':<44} {'value':>12}")
     print(f"{'messages recorded (whole run)':<44} {total:>12}")
-    print(f"{'messages dropped (sequence gaps + lost)':<44} {dropped:>12}")
+    print(f"{'messages dropped (gaps or lost events)':<44} {dropped:>12}")
     print(f"{'controller-topic rate published [Hz]':<44} {sent / wall:>12.0f}")
     print(f"{'recorder CPU [% of one core]':<44} {100 * cpu / wall:>12.1f}")
     for topic, msgtype, count, drop in rows:

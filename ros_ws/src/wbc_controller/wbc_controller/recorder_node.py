@@ -188,7 +188,9 @@ class RecorderNode(Node):
         return on_message
 
     def drops(self) -> dict[str, int]:
-        return {t: st.gaps + st.lost_events for t, st in self.stats.items()}
+        """Per topic: a lost sample shows both as a sequence gap and (when DDS notices) as a
+        message-lost event, so the larger of the two counts, not their sum."""
+        return {t: max(st.gaps, st.lost_events) for t, st in self.stats.items()}
 
     def _store_drops(self, write: bool = True) -> None:
         """Put the drop counts and unrecordable topics into the bag's custom_data (metadata.yaml)."""
