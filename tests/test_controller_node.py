@@ -104,7 +104,7 @@ def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
             pub_js.publish(js)
             pub_odom.publish(od)
             last = time.monotonic()
-            graph.spin_for(0.005)
+            graph.spin_for(0.01)  # 100 Hz: no backlog even when a cycle takes several ms on a loaded machine
         return last
 
     last = publish_states(1, 100)
