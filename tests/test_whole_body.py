@@ -82,3 +82,45 @@ def test_hierarchy_switch_has_no_torque_jump():
     assert jump > 1.0  # the two hierarchies really command different torques
     assert steps.max() <= 1.5 * jump * dt / T * 1.05  # the cubic (4.68): peak rate 1.5 / T
     assert ctl.spec.name == "stiff"
+
+
+def _closed_loop(ctl, sim, steps: int, record=None) -> None:
+    for _ in range(steps):
+        s = sim.state(include_tools=False)
+        y, y_dot = ctl.generalized(dict(zip(s.joint_names, s.position)), dict(zip(s.joint_names, s.velocity)),
+                                   tuple(s.base_pose), tuple(s.base_twist))
+        out = ctl.compute(y, y_dot, s.time, 0.001)
+        sim.set_joint_torques(out.torques)
+        sim.set_base_twist(out.base_twist)
+        sim.step()
+        if record is not None:
+            record.append(out)
+
+
+@pytest.mark.timeout(240)
+def test_multi_level_formulation_in_the_simulator_converges_with_its_storages():
+    """Sec. 5.2 on Justin: after a 5 cm step of the right TCP, S_1 (5.64) decays and the TCP arrives."""
+    from justin_sim import SimConfig, Simulator
+
+    spec = load_hierarchy(ROOT / "config" / "hierarchies" / "justin_multi_level.yaml")
+    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml", formulation="multi_level")
+    ctl = WholeBodyController(config, spec)
+    sim = Simulator(SimConfig(scene="empty"))
+    _closed_loop(ctl, sim, 200)
+    task = ctl.cartesian_tasks()["right_tcp"]
+    goal = task.target.translation + np.array([0.05, 0.0, 0.0])
+    task.set_target(pin.SE3(task.target.rotation, goal))
+    outs: list = []
+    _closed_loop(ctl, sim, 1500, outs)
+    S = np.array([[lvl.storage for lvl in o.levels] for o in outs])  # (steps, 3)
+    assert [lvl.name for lvl in outs[0].levels] == ["right_tcp", "left_tcp", "posture"]
+    err = np.linalg.norm(sim.site_pose("right_tcp").position - goal)
+    print(f"multi_level: S_1 {S[0, 0]:.4f} -> {S[-1, 0]:.2e} J, S_2 {S[0, 1]:.2e} -> {S[-1, 1]:.2e} J, "
+          f"TCP error {err * 1e3:.2f} mm")
+    assert S[0, 0] > 0.3  # 1/2 * 500 N/m * (0.05 m)^2 = 0.625 J at the step
+    assert S[-1, 0] < 0.02 * S[0, 0]
+    assert np.diff(S[:, 0]).max() <= 1e-6 * S[0, 0]  # S_1 never increases beyond integration error
+    assert err < 0.01
+    assert np.all(np.isfinite(S))
+    with pytest.raises(HierarchySpecError, match="changes its rows at run time"):
+        WholeBodyController(config, load_hierarchy(DEFAULT))  # self-collision above the last level

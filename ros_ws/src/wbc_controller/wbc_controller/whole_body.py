@@ -11,9 +11,14 @@ Composition:
 - a hierarchy switch blends the old and the new hierarchy's torque with the cubic (4.68) over
   the transition time, so the command has no jump (C^1 in time).
 
-Per-level storage functions: S_i = T_i + V_i with V_i the level's task potentials and
-T_i = 1/2 x_dot_i^T Lambda_i x_dot_i, Lambda_i = (J_i M^-1 J_i^T)^+ the level's task-space inertia;
-the mobile-base storage is (5.21). S_i_dot is the backward difference over the cycle.
+Two formulations of the hierarchy (``ControllerConfig.formulation``):
+- ``projector_stack``: the Ch. 4 projectors; per-level storage S_i = T_i + V_i with V_i the level's
+  task potentials and T_i = 1/2 x_dot_i^T Lambda_i x_dot_i, Lambda_i = (J_i M^-1 J_i^T)^+ the level's
+  own task-space inertia, S_i_dot by a backward difference;
+- ``multi_level``: the controller of Sec. 5.2 (5.58)-(5.60) with tau_mu, J_dot from a backward
+  difference of the level Jacobians, and the storages S_i (5.64) with their rates (5.65); above the
+  last level it takes tasks with fixed rows only (Cartesian and joint impedances).
+The mobile-base storage is (5.21) in both.
 """
 
 from __future__ import annotations
@@ -25,7 +30,7 @@ from pathlib import Path
 import numpy as np
 import pinocchio as pin
 
-from .compliance import AdmittanceImpedanceController, AdmittanceParams
+from .compliance import AdmittanceImpedanceController, AdmittanceParams, LevelInput, MultiLevelComplianceController
 from .hierarchy import HierarchyLevel, TaskHierarchy
 from .hierarchy.transition import TimedTransition
 from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
@@ -44,6 +49,12 @@ N_BASE = 3
 # stiffness-consistent projectors need a joint stiffness the hierarchy does not define (yet)
 NODE_PROJECTORS = ("successive_static", "successive_dynamic", "successive_acceleration",
                    "augmented_static", "augmented_dynamic", "augmented_acceleration")
+
+
+FORMULATIONS = ("projector_stack", "multi_level")
+# tasks whose rows and potentials are fixed: the only ones the multi-level decomposition (5.41)
+# accepts above its last level (unilateral tasks change their rows at run time)
+MULTI_LEVEL_UPPER_TASKS = ("cartesian_impedance", "joint_impedance")
 
 
 class NonFiniteOutput(RuntimeError):
@@ -65,6 +76,8 @@ class ControllerConfig:
         max_base_speed: (linear [m/s], angular [rad/s]) limits of the base command.
         max_base_accel: (linear [m/s^2], angular [rad/s^2]) limits of the base command.
         transition_time: hierarchy switch duration when a request gives none [s].
+        formulation: ``projector_stack`` (Ch. 4 projectors, :data:`NODE_PROJECTORS`) or
+            ``multi_level`` (the provably stable controller of Sec. 5.2, (5.58)-(5.60)).
     """
 
     robot_yaml: Path
@@ -77,8 +90,11 @@ class ControllerConfig:
     max_base_speed: tuple[float, float] = (0.6, 0.8)
     max_base_accel: tuple[float, float] = (1.0, 2.0)
     transition_time: float = 0.5
+    formulation: str = "projector_stack"
 
     def __post_init__(self) -> None:
+        if self.formulation not in FORMULATIONS:
+            raise ConfigError("formulation", f"{self.formulation!r}; valid: {list(FORMULATIONS)}")
         for key in ("admittance_mass", "admittance_damping", "max_base_speed", "max_base_accel"):
             vals = getattr(self, key)
             if not all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in vals):
@@ -147,6 +163,9 @@ class WholeBodyController:
             compensate=config.coupling_compensation,
         )
         self.D_qq = np.eye(len(self.motor_joints)) * config.joint_damping
+        # gravity is added with the admittance's upper-body law, so the hierarchy gives none
+        self._multi_level = MultiLevelComplianceController(coriolis_compensation=True, gravity_compensation=False)
+        self._J_prev: dict[tuple[int, int], np.ndarray] = {}
         self._active = self.build(spec)
         self._previous: _Active | None = None
         self._blend: TimedTransition | None = None
@@ -165,6 +184,8 @@ class WholeBodyController:
         if spec.projector_type not in NODE_PROJECTORS:
             raise HierarchySpecError("projector_type", f"{spec.projector_type!r} is not supported by the "
                                      f"whole-body controller; valid: {list(NODE_PROJECTORS)}")
+        if self.config.formulation == "multi_level":
+            self._check_multi_level(spec)
         levels = []
         for i, lvl in enumerate(spec.levels):
             tasks = []
@@ -175,6 +196,20 @@ class WholeBodyController:
                     raise HierarchySpecError(f"levels[{i}].tasks[{j}]", str(err)) from None
             levels.append(tasks)
         return _Active(spec, TaskHierarchy(spec.projector_type), levels)
+
+    def _check_multi_level(self, spec: HierarchySpecData) -> None:
+        """The decomposition (5.41)-(5.52) needs fixed, full-rank rows above the last level."""
+        rows = 0
+        for i, lvl in enumerate(spec.levels[:-1]):
+            for j, t in enumerate(lvl.tasks):
+                if t.type not in MULTI_LEVEL_UPPER_TASKS:
+                    raise HierarchySpecError(f"levels[{i}].tasks[{j}].type", f"{t.type} changes its rows at run "
+                                             f"time; above the last level the multi_level formulation takes only "
+                                             f"{list(MULTI_LEVEL_UPPER_TASKS)}")
+                rows += 6 if t.type == "cartesian_impedance" else len(t.joints) or self.robot.nv
+        if rows >= self.robot.nv:
+            raise HierarchySpecError("levels", f"the levels above the last have {rows} rows; the multi_level "
+                                     f"formulation needs fewer than the {self.robot.nv} coordinates")
 
     def _make_task(self, t: TaskSpecData):
         r, p = self.robot, dict(t.parameters)
@@ -237,16 +272,54 @@ class WholeBodyController:
                                              "base_yaw": wz})
         return y, y_dot
 
-    def _evaluate(self, active: _Active, state, extras: dict):
-        levels, potentials = [], []
-        for i, tasks in enumerate(active.levels):
-            evals = [obj.evaluate(state) for _, obj in tasks]
-            levels.append(HierarchyLevel.stack([HierarchyLevel.from_task(e) for e in evals],
-                                               name=active.spec.levels[i].name))
-            potentials.append(sum(e.potential for e in evals))
-            extras.setdefault("evals", []).append((i, tasks, evals))
+    def _evaluate(self, active: _Active, state, dt: float):
+        """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals).
+
+        ``storages`` is a list of (kinetic, potential, rate or None) per level.
+        """
+        evals = [[obj.evaluate(state) for _, obj in tasks] for tasks in active.levels]
+        potentials = [sum(e.potential for e in level) for level in evals]
+        if self.config.formulation == "multi_level":
+            return (*self._combine_multi_level(active, state, evals, dt), evals)
+        levels = [HierarchyLevel.stack([HierarchyLevel.from_task(e) for e in level], name=active.spec.levels[i].name)
+                  for i, level in enumerate(evals)]
         result = active.hierarchy.evaluate(levels, state.M)
-        return result, levels, potentials
+        storages = []
+        for lvl, V in zip(levels, potentials):
+            T = 0.0
+            if lvl.dim:  # the level's task-space kinetic energy, Lambda_i = (J_i M^-1 J_i^T)^+
+                x_dot = lvl.J @ state.y_dot
+                T = 0.5 * float(x_dot @ np.linalg.pinv(lvl.J @ state.M_inv @ lvl.J.T, rcond=1e-8) @ x_dot)
+            storages.append((T, V, None))
+        return np.array(result.tau), np.array(result.ratios), storages, evals
+
+    def _combine_multi_level(self, active: _Active, state, evals, dt: float):
+        """(5.58)-(5.60) with the storages (5.64)/(5.65); J_dot by a backward difference over the cycle."""
+        inputs = []
+        for i, level in enumerate(evals):
+            J = np.vstack([e.J for e in level])
+            m = J.shape[0]
+            D = np.zeros((m, m))
+            grad = np.empty(m)
+            o = 0
+            for e in level:  # F = -dV/dx - D x_dot  =>  dV/dx = -(F + D x_dot)
+                k = e.dim
+                D[o:o + k, o:o + k] = e.D
+                grad[o:o + k] = -(e.F + e.D @ e.x_dot)
+                o += k
+            key = (id(active), i)
+            J_prev = self._J_prev.get(key)
+            J_dot = np.zeros_like(J) if J_prev is None or J_prev.shape != J.shape else (J - J_prev) / dt
+            self._J_prev[key] = J.copy()
+            inputs.append(LevelInput(J, grad, sum(e.potential for e in level), D, J_dot, active.spec.levels[i].name))
+        out = self._multi_level.compute(state.M, state.C, state.g, state.y_dot, inputs, M_inv=state.M_inv)
+        ratios = []
+        for lvl, tau_p in zip(inputs, out.tau_p):
+            tau_u = -lvl.J.T @ (lvl.gradient + lvl.D @ (lvl.J @ state.y_dot))
+            nu = float(np.linalg.norm(tau_u))
+            ratios.append(float(np.linalg.norm(tau_p)) / nu if nu > 0.0 else 1.0)
+        storages = [(st.kinetic, st.potential, st.rate) for st in out.storages]
+        return np.array(out.tau), np.array(ratios), storages
 
     def compute(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float) -> ControlOutput:
         """One control cycle at time ``t`` [s] with period ``dt`` [s]. Raises NonFiniteOutput."""
@@ -263,26 +336,24 @@ class WholeBodyController:
             task = self.cartesian_tasks().get(name)
             if task is not None:
                 task.set_target(traj.pose(t))
-        extras: dict = {}
-        result, levels, potentials = self._evaluate(self._active, state, extras)
-        tau_h = np.array(result.tau)
+        tau_h, ratios, storages, evals = self._evaluate(self._active, state, dt)
         progress = 1.0
         if self._blend is not None and self._previous is not None:
             progress = self._blend.value(t)
             if progress >= 1.0:
                 self._previous = self._blend = None
             else:
-                old, _, _ = self._evaluate(self._previous, state, {})
-                tau_h = (1.0 - progress) * np.array(old.tau) + progress * tau_h
-        out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, float(sum(potentials)), self.D_qq, dt)
+                old = self._evaluate(self._previous, state, dt)[0]
+                tau_h = (1.0 - progress) * old + progress * tau_h
+        V_total = float(sum(V for _, V, _ in storages))
+        out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
         tau = np.array(out.tau_q)
         saturated = int(np.count_nonzero(np.abs(tau) > self.tau_max))
         tau = np.clip(tau, -self.tau_max, self.tau_max)
         twist = self._limit_base(np.array(out.base_velocity_command), y[2], dt)
         if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(twist))):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
-        return self._report(state, result, levels, potentials, extras["evals"], tau, twist, out, progress,
-                            saturated, t, dt)
+        return self._report(state, ratios, storages, evals, tau, twist, out, progress, saturated, dt)
 
     def _limit_base(self, v_world: np.ndarray, yaw: float, dt: float) -> tuple[float, float, float]:
         c, s = math.cos(yaw), math.sin(yaw)
@@ -301,24 +372,18 @@ class WholeBodyController:
         self._last_cmd = self._last_cmd + dv
         return tuple(float(x) for x in self._last_cmd)
 
-    def _report(self, state, result, levels, potentials, evals, tau, twist, out, progress, saturated, t, dt):
+    def _report(self, state, ratios, storages, evals, tau, twist, out, progress, saturated, dt):
         tasks, tool_poses, tool_wrenches = [], {}, {}
-        for i, specs_objs, level_evals in evals:
+        for i, (specs_objs, level_evals) in enumerate(zip(self._active.levels, evals)):
             for (spec, obj), e in zip(specs_objs, level_evals):
                 act = 1.0 if e.activation is None else (float(np.max(e.activation)) if e.activation.size else 0.0)
                 tasks.append(TaskReport(spec.name, spec.type, i, act, float(e.error_norm), float(e.potential),
-                                        float(result.ratios[i])))
+                                        float(ratios[i])))
                 if isinstance(obj, CartesianImpedance):
                     tool_poses[spec.name] = state.frame_pose(obj.frame_id)
                     tool_wrenches[spec.name] = np.array(e.F)
-        reports = []
-        for i, (lvl, V) in enumerate(zip(levels, potentials)):
-            T = 0.0
-            if lvl.dim:
-                Minv_JT = state.M_inv @ lvl.J.T
-                x_dot = lvl.J @ state.y_dot
-                T = 0.5 * float(x_dot @ np.linalg.pinv(lvl.J @ Minv_JT, rcond=1e-8) @ x_dot)
-            reports.append(self._storage_report(self._active.spec.levels[i].name, T, V, dt))
+        reports = [self._storage_report(self._active.spec.levels[i].name, T, V, dt, rate)
+                   for i, (T, V, rate) in enumerate(storages)]
         mobile = self._storage_report("mobile_base", out.kinetic, out.potential, dt, rate=out.storage_rate)
         torques = dict(zip(self.motor_joints, (float(v) for v in tau)))
         return ControlOutput(torques, twist, tuple(tasks), tuple(reports), mobile, tool_poses, tool_wrenches,
