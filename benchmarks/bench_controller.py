@@ -1,0 +1,131 @@
+#!/usr/bin/env python3
+"""Benchmark of the whole-body controller: one cycle by component (library, no ROS), and the
+closed loop of the simulator and controller nodes as two processes in lockstep.
+
+    source scripts/env.sh && python benchmarks/bench_controller.py [--cycles 500] [--seconds 5]
+
+Prints one table.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds  # noqa: E402
+
+
+def _stats(us: list[float]) -> str:
+    a = np.array(us)
+    return f"{np.percentile(a, 50):>10.0f} {np.percentile(a, 99):>10.0f}"
+
+
+def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[str, list[float]]]:
+    """Time the parts of WholeBodyController.compute on states of a simulated step response."""
+    import pinocchio as pin
+    from justin_sim import SimConfig, Simulator
+    from wbc_controller.hierarchy_spec import load_hierarchy
+    from wbc_controller.whole_body import ControllerConfig, WholeBodyController
+
+    ctl = WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml",
+                                               formulation=formulation), load_hierarchy(ROOT / hierarchy))
+    sim = Simulator(SimConfig(scene="empty"))
+    parts: dict[str, list[float]] = {"robot state (M, C, g, kinematics)": [], "tasks + hierarchy": [],
+                                     "admittance + limits + report": [], "whole cycle": []}
+    for k in range(cycles + 50):
+        if k == 50:
+            task = ctl.cartesian_tasks()["right_tcp"]
+            task.set_target(pin.SE3(task.target.rotation, task.target.translation + np.array([0.1, 0.0, 0.0])))
+        s = sim.state(include_tools=False)
+        y, y_dot = ctl.generalized(dict(zip(s.joint_names, s.position)), dict(zip(s.joint_names, s.velocity)),
+                                   tuple(s.base_pose), tuple(s.base_twist))
+        t0 = time.perf_counter()
+        state = ctl.robot.state(y, y_dot)
+        t1 = time.perf_counter()
+        if formulation == "projector_stack":  # stateless: safe to evaluate twice (multi_level keeps J history)
+            ctl._evaluate(ctl._active, state, 0.001)
+        t2 = time.perf_counter()
+        out = ctl.compute(y, y_dot, s.time, 0.001)
+        t3 = time.perf_counter()
+        sim.set_joint_torques(out.torques)
+        sim.set_base_twist(out.base_twist)
+        sim.step()
+        if k >= 50:
+            whole = (t3 - t2) * 1e6
+            parts["robot state (M, C, g, kinematics)"].append((t1 - t0) * 1e6)
+            if formulation == "projector_stack":
+                parts["tasks + hierarchy"].append((t2 - t1) * 1e6)
+                parts["admittance + limits + report"].append(max(0.0, whole - (t2 - t0) * 1e6))
+            parts["whole cycle"].append(whole)
+    return [(name, us) for name, us in parts.items() if us]
+
+
+def closed_loop(seconds: float) -> dict[str, float]:
+    """Sim (lockstep) + controller as two processes: steps per second and state-to-command latency."""
+    from sensor_msgs.msg import JointState
+
+    isolate_dds()
+    graph = TestGraph("bench_controller")
+    state_t: dict[float, float] = {}
+    latency: list[float] = []
+
+    def on_state(msg):
+        state_t.setdefault(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, time.monotonic())
+
+    def on_cmd(msg):
+        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        if t in state_t:
+            latency.append((time.monotonic() - state_t[t]) * 1e3)
+
+    graph.node.create_subscription(JointState, "/joint_states", on_state, 100)
+    graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
+    with tempfile.TemporaryDirectory() as tmp:
+        ctl = NodeProcess(entry_script("wbc_controller", "controller_node"),
+                          ["--ros-args", "--params-file", str(ROOT / "config" / "controller.yaml")],
+                          log_path=Path(tmp) / "ctl.log")
+        sim = NodeProcess(entry_script("justin_sim", "sim_node"),
+                          ["--ros-args", "-p", "mode:=lockstep", "-p", "scene:=empty"], log_path=Path(tmp) / "sim.log")
+        try:
+            graph.wait_for_node("/wbc_controller", 40.0, ctl)
+            graph.wait_for_node("/justin_sim", 40.0, sim)
+            graph.spin_until(lambda: len(latency) > 100, 60.0, "the loop to run")
+            n0, t0 = len(state_t), time.monotonic()
+            graph.spin_for(seconds)
+            rate = (len(state_t) - n0) / (time.monotonic() - t0)
+        finally:
+            sim.stop()
+            ctl.stop()
+    graph.close()
+    lat = np.array(latency[100:])
+    return {"rate": rate, "p50": float(np.percentile(lat, 50)), "p99": float(np.percentile(lat, 99))}
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__)
+    parser.add_argument("--cycles", type=int, default=500)
+    parser.add_argument("--seconds", type=float, default=5.0)
+    args = parser.parse_args()
+    rows = [
+        ("Fig. 6.3 hierarchy, projector_stack", "config/hierarchies/justin_default.yaml", "projector_stack"),
+        ("3-level hierarchy, multi_level", "config/hierarchies/justin_multi_level.yaml", "multi_level"),
+    ]
+    print(f"\nwhole-body controller, one cycle [us] ({time.strftime('%Y-%m-%d')}, 2 cores)")
+    print(f"{'configuration / component':<75} {'median':>10} {'p99':>10}")
+    for title, hierarchy, formulation in rows:
+        for name, us in library_cycle(hierarchy, formulation, args.cycles):
+            print(f"{title + ': ' + name:<75} {_stats(us)}")
+    loop = closed_loop(args.seconds)
+    print(f"{'closed loop, sim + controller nodes in lockstep: steps/s':<75} {loop['rate']:>10.0f}")
+    print(f"{'state-to-command latency [ms] (median, p99)':<75} {loop['p50']:>10.2f} {loop['p99']:>10.2f}")
+
+
+if __name__ == "__main__":
+    main()
