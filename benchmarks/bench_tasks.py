@@ -4,7 +4,10 @@ Run:  source scripts/env.sh && python benchmarks/bench_tasks.py [--cycles 2000]
 
 One "cycle" = RobotState (M, C, g, M^-1, Jacobians: computed once) + every task's evaluate(), along
 a slow 1 kHz trajectory about the pose.  Self-collision covers every active pair of the collision
-model (all pairs minus excluded pairs; the temporal broad phase skips only pairs provably > d0).
+model (all pairs minus excluded pairs; the temporal broad phase skips only pairs provably > d0);
+the mean number of pairs inside d0 and of narrow-phase distance calls per cycle is printed too.
+Per-component times are taken with perf_counter around each call; min and median over many
+cycles are the numbers to compare (the machine is shared: medians follow the load).
 Target: whole set < 0.3 ms median (thesis: 0.3-0.4 ms for its 302-pair self-collision alone).
 """
 
@@ -75,6 +78,7 @@ def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.nda
     sap = PlatformSingularityAvoidance.from_robot(robot, d0=0.2, f_max=2.0)
     times: dict[str, list[float]] = {k: [] for k in ["state", *tasks, "platform_singularity", "whole_set"]}
     dims: dict[str, int] = {}
+    pairs: list[tuple[int, int]] = []  # per cycle: pairs inside d0, pairs the narrow phase evaluated
     phase = rng.uniform(0, 2 * np.pi, robot.nv)
     for c in range(cycles + 50):
         # slow motion about y (0.05 rad amplitude at 0.5 Hz, as sampled at 1 kHz)
@@ -86,19 +90,25 @@ def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.nda
         t1 = time.perf_counter()
         rec = {"state": t1 - t0}
         tau = np.zeros(robot.nv)
+        evs = []
         for name, task in tasks.items():
             a = time.perf_counter()
             ev = task.evaluate(st)
             rec[name] = time.perf_counter() - a
             tau += ev.tau
-            dims[name] = ev.dim
+            evs.append(ev)
         a = time.perf_counter()
         sap.compute(0.2, 0.1, 0.5)
         rec["platform_singularity"] = time.perf_counter() - a
         rec["whole_set"] = time.perf_counter() - t0
+        for name, ev in zip(tasks, evs):  # bookkeeping outside the timed cycle
+            dims[name] = ev.dim
         if c >= 50:
             for k, v in rec.items():
                 times[k].append(v)
+            cd = st.collision_distances(tasks["self_collision"].d0)
+            pairs.append((cd.distance.size, cd.n_checked))
+    dims["_pairs"] = np.mean(pairs, axis=0)
     return {k: np.array(v) * 1e6 for k, v in times.items()}, dims
 
 
@@ -119,6 +129,8 @@ def main() -> None:
         for k, v in t.items():
             rows = str(dims.get(k, "")) if k in dims else ""
             print(f"{k:<24}{rows:>6}{np.min(v):>10.1f}{np.median(v):>14.1f}{np.percentile(v, 90):>12.1f}{np.percentile(v, 99):>12.1f}")
+        inside, checked = dims["_pairs"]
+        print(f"self-collision: {inside:.1f} pairs inside d0, {checked:.1f} narrow-phase distance calls per cycle (mean)")
         whole = np.median(t["whole_set"])
         print(f"whole Chapter 3 set: median {whole / 1000:.3f} ms ({'meets' if whole < 300 else 'misses'} the 0.3 ms target)")
 

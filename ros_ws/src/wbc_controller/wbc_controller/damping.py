@@ -13,6 +13,8 @@ with this module.
 
 from __future__ import annotations
 
+import math
+
 import eigenpy
 import numpy as np
 
@@ -86,6 +88,62 @@ def damping_matrix_from_mobility(A: np.ndarray, K: np.ndarray, xi: float | np.nd
     es = eigenpy.GeneralizedSelfAdjointEigenSolver(K, Lam)
     B = Lam @ es.eigenvectors()
     return (B * (2.0 * np.asarray(xi) * np.sqrt(np.maximum(es.eigenvalues(), 0.0)))) @ B.T
+
+
+class DiagonalStiffnessDamping:
+    """(3.23) for a constant diagonal stiffness K = diag(k), k_i > 0, given the mobility A = J M^-1 J^T.
+
+    With K^(1/2) = diag(s), s_i = sqrt(k_i), the generalized eigenproblem K v = w^2 Lambda v
+    (Lambda = A^-1) becomes the ordinary symmetric eigenproblem of
+    P = K^(1/2) A K^(1/2) = U diag(mu) U^T (similar to Lambda^-1 K, so mu_i = w_i^2).  Then
+    Q^T = B = K^(1/2) U diag(mu)^(-1/2) satisfies B B^T = K^(1/2) P^-1 K^(1/2) = Lambda and
+    B diag(mu) B^T = K, and
+
+        D = B diag(2 xi_i w_i) B^T = K^(1/2) U diag(2 xi_i / sqrt(mu_i)) U^T K^(1/2)      (3.23)
+
+    -- for one scalar xi simply D = 2 xi K^(1/2) P^(-1/2) K^(1/2).  This is the double
+    diagonalization itself (Q is unique up to signs and rotations within repeated modes, which D
+    does not depend on), not an approximation: one
+    symmetric eigendecomposition of an (m, m) matrix per cycle instead of a Cholesky inverse of A
+    plus a generalized eigenproblem.  The regularization of ``damping_matrix_from_mobility``
+    (A + eps I, eps = 1e-9 mean diag(A)) is kept exactly: K^(1/2) (A + eps I) K^(1/2) = P + eps K.
+    The per-task constants (s, s s^T) are computed once at construction.
+
+    Args:
+        k: (m,) stiffnesses > 0 [N/m, Nm/rad, ...] (zero entries: use ``damping_matrix_from_mobility``).
+        xi: damping ratio [-], scalar or (m,) per mode (modes in ascending eigenfrequency w).
+    """
+
+    def __init__(self, k, xi: float | np.ndarray) -> None:
+        k = np.array(k, dtype=float).reshape(-1)
+        if k.size == 0 or not np.all(k > 0.0) or not np.all(np.isfinite(k)):
+            raise ConfigError("stiffness", f"diagonal stiffness must be finite and > 0, got {k!r}")
+        self.m = k.size
+        self.k = k
+        self.s = np.sqrt(k)
+        self.ss = np.outer(self.s, self.s)
+        xi_a = np.asarray(xi, dtype=float)
+        self.scalar_xi = xi_a.ndim == 0
+        self.xi = float(xi_a) if self.scalar_xi else xi_a
+        self._two_xi_ss = 2.0 * float(xi_a) * self.ss if self.scalar_xi else None
+        self._eye = np.eye(self.m)
+
+    def __call__(self, A: np.ndarray) -> np.ndarray:
+        """(m, m) damping matrix D for the mobility A (symmetric, (m, m))."""
+        m = self.m
+        if m == 1:
+            a = float(A[0, 0])
+            return np.array([[2.0 * float(np.mean(self.xi)) * math.sqrt(self.k[0] / a)]]) if a > 0.0 else np.zeros((1, 1))
+        eps = 1e-9 * max(sum(A.diagonal().tolist()) / m, 1e-12)  # python floats: cheaper than trace()
+        P = (A + eps * self._eye) * self.ss
+        es = eigenpy.SelfAdjointEigenSolver(P)
+        mu = es.eigenvalues()  # = w^2, ascending like the generalized solver
+        if not mu[0] > 0.0:  # rounding beat the regularization: the general form clamps w^2 >= 0
+            return damping_matrix_from_mobility(A, np.diag(self.k), self.xi)
+        if self.scalar_xi:
+            return es.operatorInverseSqrt() * self._two_xi_ss
+        G = self.s[:, None] * es.eigenvectors()
+        return (G * (2.0 * self.xi / np.sqrt(mu))).dot(G.T)
 
 
 def scalar_damping(mass: np.ndarray | float, stiffness: np.ndarray | float, xi: float) -> np.ndarray:

@@ -25,6 +25,7 @@ from .config import RobotConfig
 from .errors import ConfigError, FrameNotFound, GeometryNotFound, JointNotFound, UnsupportedModel
 
 _BODY_SUFFIX = "@body"
+_RobotState = None  # wbc_controller.model.state.RobotState, bound on first use of RobotModel.state
 
 
 def _make_body_frame_names_unique(model: pin.Model) -> None:
@@ -105,7 +106,7 @@ class RobotModel:
         self._geom_data = self.create_geometry_data()
         self._cycle = 0
         self._eye = np.eye(self.nv)
-        self._tril = np.tril_indices(self.model.nv, -1)
+        self._ST = np.ascontiguousarray(self.S.T)
         self._strict_lower = np.tril(np.ones((self.model.nv, self.model.nv)), -1)
         # support[j, i] = 1 if Pinocchio coordinate i moves joint j: getJointJacobian(j, WORLD)
         # equals data.J * support[j] (data.J from computeJointJacobians / computeAllTerms).
@@ -371,6 +372,7 @@ class RobotModel:
 
     def state(self, y: np.ndarray, y_dot: np.ndarray | None = None, **kwargs):
         """Shorthand for :class:`RobotState` ``(self, y, y_dot)``."""
-        from .state import RobotState
-
-        return RobotState(self, y, np.zeros(self.nv) if y_dot is None else y_dot, **kwargs)
+        global _RobotState
+        if _RobotState is None:  # deferred import (state.py imports this module)
+            from .state import RobotState as _RobotState
+        return _RobotState(self, y, np.zeros(self.nv) if y_dot is None else y_dot, **kwargs)

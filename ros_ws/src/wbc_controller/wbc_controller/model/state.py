@@ -9,6 +9,7 @@ out are read-only.  Frame Jacobians, kinematic Hessians and collision distances 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import eigenpy
@@ -21,6 +22,7 @@ from .robot_model import RobotModel
 LOCAL = pin.ReferenceFrame.LOCAL
 WORLD = pin.ReferenceFrame.WORLD
 LOCAL_WORLD_ALIGNED = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+_WORLD_CONVENTION = pin.Convention.WORLD
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
@@ -34,6 +36,10 @@ LEVI_CIVITA = np.zeros((3, 3, 3))
 for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
     LEVI_CIVITA[_i, _j, _k], LEVI_CIVITA[_i, _k, _j] = 1.0, -1.0
 LEVI_CIVITA.setflags(write=False)
+
+
+_ONES3 = np.ones(3)
+_ONES3.setflags(write=False)
 
 
 def skew(p: np.ndarray) -> np.ndarray:
@@ -70,8 +76,11 @@ class RobotState:
         M: (n, n) inertia S^T M S [kg, kg m, kg m^2].
         C: (n, n) Christoffel Coriolis/centrifugal matrix S^T C S.
         g: (n,) gravity torques S^T g [N, Nm].
-        M_inv: (n, n) inverse of M.
-        data: the Pinocchio ``Data`` holding the computed kinematics (do not modify).
+        M_inv: (n, n) inverse of M (one Cholesky per cycle, shared by every task).
+        data: the Pinocchio ``Data`` holding the computed kinematics (do not modify): joint
+            placements oMi, frame placements oMf, joint Jacobians J (WORLD), M, C, g of the
+            Pinocchio model.  (Not filled: nle, centroidal quantities, energies -- call the
+            Pinocchio algorithm on your own Data if you need them.)
     """
 
     def __init__(
@@ -83,14 +92,18 @@ class RobotState:
         geom_data: pin.GeometryData | None = None,
     ) -> None:
         n = robot.nv
-        y = np.array(y, dtype=float).reshape(-1)  # copies: the caller keeps its arrays
-        y_dot = np.array(y_dot, dtype=float).reshape(-1)
+        y = np.array(y, dtype=float)  # copies: the caller keeps its arrays
+        y_dot = np.array(y_dot, dtype=float)
+        if y.ndim != 1 or y_dot.ndim != 1:
+            y, y_dot = y.reshape(-1), y_dot.reshape(-1)
         if y.shape != (n,) or y_dot.shape != (n,):
             raise StateError(f"expected y, y_dot of size {n}, got {y.shape} and {y_dot.shape}")
-        if not np.isfinite(y @ y + y_dot @ y_dot):
+        if not math.isfinite(y.dot(y) + y_dot.dot(y_dot)):
             raise StateError("non-finite entries in y or y_dot")
+        y.setflags(write=False)
+        y_dot.setflags(write=False)
         self.robot = robot
-        self.y, self.y_dot = _ro(y), _ro(y_dot)
+        self.y, self.y_dot = y, y_dot
         model = robot.model
         if data is None:  # the robot's scratch Data: this state is valid until the next one
             data, geom_data = robot._data, robot._geom_data
@@ -101,21 +114,31 @@ class RobotState:
         self.data = data
         self._geom_data = geom_data
         S = robot.S
-        q = robot.q_pin(y)
-        v = S @ y_dot
-        self.q_pin, self.v_pin = _ro(q), _ro(v)
-        d = self.data
-        # One pass: CRBA (upper triangle), nle, g, joint Jacobians (WORLD), placements.
-        pin.computeAllTerms(model, d, q, v)
-        pin.computeCoriolisMatrix(model, d, q, v)
-        pin.updateFramePlacements(model, d)
-        Mp = d.M.copy()
-        Mp[robot._tril] = Mp.T[robot._tril]  # CRBA fills the upper triangle only
-        M = S.T @ Mp @ S
-        self.M = _ro(M)
-        self.C = _ro(S.T @ d.C @ S)
-        self.g = _ro(S.T @ d.g)
-        self.M_inv = _ro(eigenpy.LLT(M).solve(robot._eye))  # M is SPD: Cholesky inverse
+        q = S.dot(y) + robot.s0
+        v = S.dot(y_dot)
+        q.setflags(write=False)
+        v.setflags(write=False)
+        self.q_pin, self.v_pin = q, v
+        # One pass each, all in C++ (the minimal set for what the tasks read):
+        # * computeCoriolisMatrix: placements oMi, joint Jacobians data.J (WORLD) and the
+        #   Christoffel C (2.7);
+        # * crba (WORLD convention, reuses oMi): M; the Python binding returns M symmetrized;
+        # * computeGeneralizedGravity: g;  * updateFramePlacements: oMf of every frame.
+        # (computeAllTerms would add nle, centroidal terms, energies that nothing reads.)
+        pin.computeCoriolisMatrix(model, data, q, v)
+        Mp = pin.crba(model, data, q, _WORLD_CONVENTION)
+        gp = pin.computeGeneralizedGravity(model, data, q)
+        pin.updateFramePlacements(model, data)
+        ST = robot._ST
+        M = ST.dot(Mp).dot(S)  # ndarray.dot: ~2x less overhead than @ for small matrices
+        C = ST.dot(data.C).dot(S)
+        g = ST.dot(gp)
+        # M is SPD: one Cholesky per cycle, shared by every task (3.20: "inverting the joint
+        # inertia matrix has to be done only once per sample time")
+        M_inv = eigenpy.LLT(M).solve(robot._eye)
+        for a in (M, C, g, M_inv):
+            a.setflags(write=False)
+        self.M, self.C, self.g, self.M_inv = M, C, g, M_inv
         self._frame_J: dict[tuple[int, int], np.ndarray] = {}
         self._joint_J: dict[int, np.ndarray] = {}
         self._hessians = False
@@ -138,12 +161,14 @@ class RobotState:
 
     def frame_jacobian(self, frame: str | int, reference_frame=LOCAL_WORLD_ALIGNED) -> np.ndarray:
         """(6, n) frame Jacobian J S w.r.t. y_dot; rows (v [m/s], omega [rad/s]) in ``reference_frame``."""
-        self._check_fresh()
-        fid = frame if isinstance(frame, int) else self.robot.frame_id(frame)
-        key = (fid, int(reference_frame))
+        if self._cycle is not None and self._cycle != self.robot._cycle:
+            self._check_fresh()
+        key = (frame, reference_frame)
         J = self._frame_J.get(key)
         if J is None:
-            J = _ro(pin.getFrameJacobian(self.robot.model, self.data, fid, reference_frame) @ self.robot.S)
+            fid = frame if isinstance(frame, int) else self.robot.frame_id(frame)
+            J = pin.getFrameJacobian(self.robot.model, self.data, fid, reference_frame).dot(self.robot.S)
+            J.setflags(write=False)
             self._frame_J[key] = J
         return J
 
@@ -224,33 +249,37 @@ class RobotState:
             cache = robot._collision_cache
             q = self.q_pin
             if cache.q is not None:
-                cache.bound += robot.pair_lipschitz @ np.abs(q - cache.q)
+                cache.bound += robot.pair_lipschitz.dot(np.abs(q - cache.q))
             cache.q = q
-            cand = np.flatnonzero(cache.d - cache.bound < d_max)
-            cache.bound[cand] = 0.0
-            d_cache = cache.d
-            idx, dist, pa, pb = [], [], [], []
-            for k in cand.tolist():
-                dr = pin.computeDistance(gm, gd, k)
-                dk = dr.min_distance
-                d_cache[k] = dk
-                if dk < d_max:
-                    idx.append(k)
-                    dist.append(dk)
-                    pa.append(dr.getNearestPoint1())
-                    pb.append(dr.getNearestPoint2())
-            if idx:
-                pa_, pb_ = np.array(pa), np.array(pb)
+            cand = np.nonzero(cache.d - cache.bound < d_max)[0]
+            cand_l = cand.tolist()
+            if cand_l:
+                cache.bound[cand] = 0.0
+            compute = pin.computeDistance
+            results = [compute(gm, gd, k) for k in cand_l]  # coal GJK, one C++ call per candidate
+            d_new = [r.min_distance for r in results]
+            if cand_l:
+                cache.d[cand] = d_new
+            inside = [i for i, dk in enumerate(d_new) if dk < d_max]
+            if inside:
+                rs = [results[i] for i in inside]
+                idx = [cand_l[i] for i in inside]
+                dist_l = [d_new[i] for i in inside]
+                pa_ = np.array([r.getNearestPoint1() for r in rs])
+                pb_ = np.array([r.getNearestPoint2() for r in rs])
                 diff = pb_ - pa_
-                nd = np.sqrt(np.einsum("ij,ij->i", diff, diff))
-                dist_ = np.array(dist)
-                ok = (dist_ > 1e-9) & (nd > 1e-12)
-                e = diff / np.where(ok, nd, 1.0)[:, None]
-                for r in np.flatnonzero(~ok):  # touching/penetrating: coal's normal (from o1 to o2)
-                    e[r] = np.asarray(gd.distanceResults[idx[r]].normal, dtype=float)
-                res = CollisionDistances(_ro(np.array(idx, dtype=int)), _ro(dist_), _ro(pa_), _ro(pb_), _ro(e), len(cand))
+                nd = np.sqrt((diff * diff).dot(_ONES3))  # |x_j - x_i|
+                nd_l = nd.tolist()
+                if min(dist_l) > 1e-9 and min(nd_l) > 1e-12:
+                    e = diff / nd[:, None]
+                else:
+                    e = diff / np.array([n_ if n_ > 1e-12 else 1.0 for n_ in nd_l])[:, None]
+                    for r, (dk, n_) in enumerate(zip(dist_l, nd_l)):
+                        if dk <= 1e-9 or n_ <= 1e-12:  # touching/penetrating: coal's normal (from o1 to o2)
+                            e[r] = rs[r].normal
+                res = CollisionDistances(_ro(np.array(idx, dtype=int)), _ro(np.array(dist_l)), _ro(pa_), _ro(pb_), _ro(e), len(cand_l))
             else:
-                res = _empty_collisions(len(cand))
+                res = _empty_collisions(len(cand_l))
         self._collisions[d_max] = res
         return res
 
@@ -261,6 +290,10 @@ class RobotState:
         return np.array([r.min_distance for r in self.geom_data.distanceResults])
 
 
+_Z0I = _ro(np.zeros(0, dtype=int))
+_Z0 = _ro(np.zeros(0))
+_Z3 = _ro(np.zeros((0, 3)))
+
+
 def _empty_collisions(n_checked: int = 0) -> CollisionDistances:
-    z3 = _ro(np.zeros((0, 3)))
-    return CollisionDistances(_ro(np.zeros(0, dtype=int)), _ro(np.zeros(0)), z3, z3, z3, n_checked)
+    return CollisionDistances(_Z0I, _Z0, _Z3, _Z3, _Z3, n_checked)

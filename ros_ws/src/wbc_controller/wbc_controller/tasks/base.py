@@ -52,6 +52,29 @@ class TaskEvaluation:
         return int(self.x.shape[0])
 
 
+_new = object.__new__
+
+
+def new_evaluation(name, x, J, x_dot, F, tau, potential, error_norm, K, D, activation) -> TaskEvaluation:
+    """``TaskEvaluation(...)`` (same fields, same positional order) without the per-field
+    ``object.__setattr__`` calls of the frozen dataclass ``__init__`` (~1.5 us less per task and
+    cycle).  The caller passes read-only arrays and Python floats for potential/error_norm."""
+    ev = _new(TaskEvaluation)
+    d = ev.__dict__
+    d["name"] = name
+    d["x"] = x
+    d["J"] = J
+    d["x_dot"] = x_dot
+    d["F"] = F
+    d["tau"] = tau
+    d["potential"] = potential
+    d["error_norm"] = error_norm
+    d["K"] = K
+    d["D"] = D
+    d["activation"] = activation
+    return ev
+
+
 class Task(ABC):
     """Potential-field task (Ch. 3). Parameters are validated in ``__init__``, never in ``evaluate``."""
 
@@ -75,13 +98,13 @@ def make_evaluation(
     activation: np.ndarray | None = None,
 ) -> TaskEvaluation:
     """Assemble F = -grad - D x_dot and tau = J^T F; arrays become read-only."""
-    x_dot = J @ state.y_dot
-    F = -grad - D @ x_dot
-    tau = J.T @ F
+    x_dot = J.dot(state.y_dot)
+    F = -grad - D.dot(x_dot)
+    tau = F.dot(J)  # J^T F
     arrays = [x, J, x_dot, F, tau, K, D] + ([activation] if activation is not None else [])
     for a in arrays:
         a.setflags(write=False)
-    return TaskEvaluation(name, x, J, x_dot, F, tau, float(potential), float(error_norm), K, D, activation)
+    return new_evaluation(name, x, J, x_dot, F, tau, float(potential), float(error_norm), K, D, activation)
 
 
 def task_damping(state: RobotState, J: np.ndarray, K: np.ndarray, xi: float) -> np.ndarray:
@@ -115,9 +138,40 @@ def repulsive_potential(d: np.ndarray, d0: float, f_max: float) -> tuple[np.ndar
     return F * s / 3.0, F, 2.0 * cs
 
 
+def diag_matrix(values) -> np.ndarray:
+    """(m, m) diagonal matrix of ``values`` (a list or (m,) array); cheaper than np.diag for small m."""
+    m = len(values)
+    D = np.zeros((m, m))
+    D.ravel()[:: m + 1] = values
+    return D
+
+
+def diag_pair_readonly(a, b) -> tuple[np.ndarray, np.ndarray]:
+    """Read-only diagonal matrices diag(a), diag(b) of equal size m in one allocation (K and D of
+    tasks with one-dimensional rows)."""
+    m = len(a)
+    KD = np.zeros((2, m, m))
+    KD.reshape(2, -1)[:, :: m + 1] = (a, b)
+    KD.setflags(write=False)
+    return KD[0], KD[1]
+
+
+_ONES: dict[int, np.ndarray] = {}
+
+
+def ones_readonly(m: int) -> np.ndarray:
+    """Shared read-only (m,) array of ones (activation of tasks reporting only active rows)."""
+    a = _ONES.get(m)
+    if a is None:
+        a = np.ones(m)
+        a.setflags(write=False)
+        _ONES[m] = a
+    return a
+
+
 def row_mobility(J: np.ndarray, M_inv: np.ndarray) -> np.ndarray:
     """(m,) J_i M^-1 J_i^T of every row of J (the inverse reflected masses, (3.20))."""
-    return ((J @ M_inv) * J).sum(axis=1)
+    return (J.dot(M_inv) * J).sum(axis=1)
 
 
 def check_positive(value: float, key: str, allow_zero: bool = False, allow_inf: bool = False) -> float:

@@ -19,7 +19,9 @@ stiffness k_i until the spring force reaches the (possibly one-sided or infinite
 clip(-k_i e_i, F_lo,i, F_hi,i) = -dV/de_i.  The total force (spring + damping) is clipped again,
 so the commanded tool-frame force/torque respects the limits exactly for any pose error and
 velocity (Table 7.1, e.g. window wiper x in [-inf, +10] N).  Damping: double diagonalization of
-the reflected inertia (J M^-1 J^T)^-1 and the nominal stiffness (3.23).
+the reflected inertia (J M^-1 J^T)^-1 and the nominal stiffness (3.23), in the diagonal-stiffness
+form of ``DiagonalStiffnessDamping`` (one symmetric 6x6 eigendecomposition per cycle).
+The Jacobian is one 6x6 product J = T J_local with T = [[I, [e_p]x], [0, Jlog3]].
 """
 
 from __future__ import annotations
@@ -29,11 +31,11 @@ import math
 import numpy as np
 import pinocchio as pin
 
-from ..damping import check_damping_ratio, damping_matrix_from_mobility
+from ..damping import DiagonalStiffnessDamping, check_damping_ratio
 from ..model.errors import ConfigError
 from ..model.robot_model import RobotModel
-from ..model.state import LOCAL, RobotState, skew
-from .base import Task, TaskEvaluation, as_vector
+from ..model.state import LOCAL, RobotState
+from .base import Task, TaskEvaluation, as_vector, new_evaluation
 
 
 def _limits(value, key: str) -> tuple[np.ndarray, np.ndarray]:
@@ -57,16 +59,12 @@ def saturated_quadratic(e: np.ndarray, k: np.ndarray, lo: np.ndarray, hi: np.nda
     """Per-axis potential V_i [J] and spring force f_i = -dV/de_i = clip(-k_i e_i, lo_i, hi_i).
 
     Quadratic 1/2 k e^2 inside, continued linearly (C^1) where the spring force would leave
-    [lo, hi]; infinite limits give the plain quadratic.
+    [lo, hi]; infinite limits give the plain quadratic.  One closed form covers both branches:
+    V_i = -f_i e_i - f_i^2 / (2 k_i) (= 1/2 k e^2 for f = -k e; for f = lim it is the tangent
+    1/2 k e_b^2 - lim (e - e_b) at the saturation point e_b = -lim / k).
     """
-    f_lin = -k * e
-    f = np.minimum(np.maximum(f_lin, lo), hi)
-    V = 0.5 * k * e * e
-    for i in np.flatnonzero(f != f_lin).tolist():  # saturated axes: linear continuation
-        lim = f[i]  # = hi (e < -hi/k) or lo (e > -lo/k)
-        e_b = -lim / k[i]
-        V[i] = 0.5 * k[i] * e_b * e_b - lim * (e[i] - e_b)
-    return V, f
+    f = np.minimum(np.maximum(-k * e, lo), hi)
+    return -f * e - 0.5 * f * f / k, f
 
 
 class CartesianImpedance(Task):
@@ -110,6 +108,10 @@ class CartesianImpedance(Task):
         tlo, thi = _limits(torque_limits, f"{self.name}.torque_limits")
         self.lo = np.concatenate([flo, tlo])
         self.hi = np.concatenate([fhi, thi])
+        self._neg_k = -self.k
+        self._half_inv_k = 0.5 / self.k
+        self._damping = DiagonalStiffnessDamping(self.k, self.xi)
+        self._T0 = np.eye(6)  # T = [[I, [e_p]x], [0, Jlog3]] (filled per cycle)
         self._target = pin.SE3.Identity()
 
     @property
@@ -132,30 +134,36 @@ class CartesianImpedance(Task):
         return e_p, self._target.rotation.T @ R
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
-        oMf = state.data.oMf[self.frame_id]
-        e_p, R_e = self.error(oMf)
+        rel = self._target.actInv(state.data.oMf[self.frame_id])  # (R_des^T R, R_des^T (p - p_des))
+        R_e = rel.rotation
+        e_p = rel.translation.dot(R_e)  # R_e^T R_des^T (p - p_des) = R^T (p - p_des)
         e_r = pin.log3(R_e)
         Jl = state.frame_jacobian(self.frame_id, LOCAL)  # (6, n): v, w in the tool frame
-        Jw = Jl[3:]
-        J = np.concatenate((Jl[:3] + skew(e_p) @ Jw, pin.Jlog3(R_e) @ Jw))  # (6, n)
+        ex, ey, ez = e_p.tolist()
+        T = self._T0.copy()
+        T[0, 4], T[0, 5], T[1, 3], T[1, 5], T[2, 3], T[2, 4] = -ez, ey, ez, -ex, -ey, ex  # [e_p]x
+        T[3:, 3:] = pin.Jlog3(R_e)
+        J = T.dot(Jl)  # (J_v + [e_p]x J_w ; Jlog3 J_w)
         x = np.concatenate((e_p, e_r))
-        V, f_spring = saturated_quadratic(x, self.k, self.lo, self.hi)
-        D = damping_matrix_from_mobility(J @ state.M_inv @ J.T, self.K, self.xi)
-        x_dot = J @ state.y_dot
-        F = np.minimum(np.maximum(f_spring - D @ x_dot, self.lo), self.hi)
-        tau = J.T @ F
+        f_spring = np.minimum(np.maximum(self._neg_k * x, self.lo), self.hi)  # saturated_quadratic
+        V = -float(f_spring.dot(x + self._half_inv_k * f_spring))  # sum of -f e - f^2 / (2 k)
+        D = self._damping(J.dot(state.M_inv).dot(J.T))  # (3.23) on Lambda = (J M^-1 J^T)^-1
+        x_dot = J.dot(state.y_dot)
+        F = np.minimum(np.maximum(f_spring - D.dot(x_dot), self.lo), self.hi)
+        tau = F.dot(J)  # J^T F
         for a in (x, J, x_dot, F, tau, D):
             a.setflags(write=False)
-        return TaskEvaluation(
-            name=self.name,
-            x=x,
-            J=J,
-            x_dot=x_dot,
-            F=F,
-            tau=tau,
-            potential=float(V.sum()),
-            error_norm=math.sqrt(e_p @ e_p) + math.sqrt(e_r @ e_r),  # [m] + [rad]
-            K=self.K,
-            D=D,
-            activation=None,
+        er = e_r.tolist()
+        return new_evaluation(
+            self.name,
+            x,
+            J,
+            x_dot,
+            F,
+            tau,
+            V,
+            math.sqrt(ex * ex + ey * ey + ez * ez) + math.sqrt(er[0] * er[0] + er[1] * er[1] + er[2] * er[2]),  # [m] + [rad]
+            self.K,
+            D,
+            None,
         )

@@ -11,13 +11,15 @@ is 1 on joints inside their end-stop zone.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 from ..damping import check_damping_ratio, mobility_damping
 from ..model.errors import ConfigError
 from ..model.robot_model import RobotModel
 from ..model.state import RobotState
-from .base import Task, TaskEvaluation, as_vector, make_evaluation, row_mobility
+from .base import Task, TaskEvaluation, as_vector, diag_matrix, make_evaluation, new_evaluation, row_mobility
 
 
 class EndStops(Task):
@@ -84,30 +86,27 @@ class EndStops(Task):
             a.setflags(write=False)
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
-        q = self.J @ state.y + self.s0
-        below = q < self.q_lower
-        above = q > self.q_upper
-        e = np.where(below, q - self.q_lower, np.where(above, q - self.q_upper, 0.0))
-        active = below | above
-        if not active.any():  # every joint inside its free range: V = 0, F = 0 (fast path)
-            x_dot = self.J @ state.y_dot
+        q = self.J.dot(state.y) + self.s0
+        e = q - np.minimum(np.maximum(q, self.q_lower), self.q_upper)  # q - q_lower below, q - q_upper above, else 0
+        if not np.count_nonzero(e):  # every joint inside its free range: V = 0, F = 0 (fast path)
+            x_dot = self.J.dot(state.y_dot)
             for a in (q, x_dot):
                 a.setflags(write=False)
-            return TaskEvaluation(self.name, q, self.J, x_dot, self._zm, self._zn, 0.0, 0.0, self._zmm, self._zmm, self._zm)
+            return new_evaluation(self.name, q, self.J, x_dot, self._zm, self._zn, 0.0, 0.0, self._zmm, self._zmm, self._zm)
+        active = e != 0.0
         grad = 2.0 * self.k * e  # dV/dq (3.58)
         k_loc = np.where(active, 2.0 * self.k, 0.0)
         w = row_mobility(self.J, state.M_inv)  # J_i M^-1 J_i^T = 1 / m_i
-        D = np.diag(mobility_damping(w, k_loc, self.xi))
-        V = float(np.sum(self.k * e * e))
+        D = diag_matrix(mobility_damping(w, k_loc, self.xi))  # (3.59)
         return make_evaluation(
             self.name,
             q,
             self.J,
             state,
             grad,
-            V,
-            np.diag(k_loc),
+            float(self.k.dot(e * e)),
+            diag_matrix(k_loc),
             D,
-            float(np.linalg.norm(e)),
+            math.sqrt(e.dot(e)),
             activation=active.astype(float),
         )

@@ -3,17 +3,24 @@
 x = y[idx] - y_des [rad | m], J = selection rows (m, n), F = -K x - D x_dot, D by double
 diagonalization of (J M^-1 J^T)^-1 and K (3.23).  Used on the lowest level of the hierarchies
 (Ch. 4, 6) to resolve the remaining redundancy.
+
+Per cycle nothing is multiplied by the selection J: J M^-1 J^T is the (idx, idx) block of M^-1,
+x_dot = y_dot[idx] and tau = J^T F scatters F into the rows idx (all exact).  With K = diag(k),
+k > 0 the double diagonalization takes the form of ``DiagonalStiffnessDamping`` (one symmetric
+(m, m) eigendecomposition); zero stiffnesses use the general ``damping_matrix_from_mobility``.
 """
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
-from ..damping import check_damping_ratio
+from ..damping import DiagonalStiffnessDamping, check_damping_ratio, damping_matrix_from_mobility
 from ..model.errors import ConfigError
 from ..model.robot_model import RobotModel
 from ..model.state import RobotState
-from .base import Task, TaskEvaluation, as_vector, make_evaluation, task_damping
+from .base import Task, TaskEvaluation, as_vector, new_evaluation
 
 
 class JointImpedance(Task):
@@ -43,12 +50,22 @@ class JointImpedance(Task):
         k = as_vector(stiffness, m, f"{name}.stiffness")
         if np.any(k < 0.0):
             raise ConfigError(f"{name}.stiffness", "stiffness must be >= 0")
+        self.k = k
         self.K = np.diag(k)
         self.K.setflags(write=False)
         self.xi = check_damping_ratio(damping_ratio, f"{name}.damping_ratio")
         self.J = np.zeros((m, robot.nv))
         self.J[np.arange(m), self.idx] = 1.0
         self.J.setflags(write=False)
+        # Per-cycle index: a slice (views, no copies) if idx is a contiguous ascending range.
+        i0 = int(self.idx[0])
+        if np.array_equal(self.idx, np.arange(i0, i0 + m)):
+            self._sel = slice(i0, i0 + m)
+            self._block = (self._sel, self._sel)
+        else:
+            self._sel = self.idx
+            self._block = np.ix_(self.idx, self.idx)
+        self._damping = DiagonalStiffnessDamping(k, self.xi) if np.all(k > 0.0) else None
         self._target = np.zeros(m)
         self.set_target(robot.neutral()[self.idx] if target is None else target)
 
@@ -62,7 +79,15 @@ class JointImpedance(Task):
         self._target = as_vector(target, self.idx.size, f"{self.name}.target")
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
-        x = state.y[self.idx] - self._target
-        grad = self.K @ x
-        D = task_damping(state, self.J, self.K, self.xi)
-        return make_evaluation(self.name, x, self.J, state, grad, 0.5 * x @ grad, self.K, D, float(np.linalg.norm(x)))
+        sel = self._sel
+        x = state.y[sel] - self._target
+        grad = self.k * x  # K x
+        A = state.M_inv[self._block]  # J M^-1 J^T (3.20)
+        D = self._damping(A) if self._damping is not None else damping_matrix_from_mobility(A, self.K, self.xi)  # (3.23)
+        x_dot = state.y_dot[sel]  # J y_dot
+        F = -grad - D.dot(x_dot)
+        tau = np.zeros(self.robot.nv)
+        tau[sel] = F  # J^T F
+        for a in (x, x_dot, F, tau, D):
+            a.setflags(write=False)
+        return new_evaluation(self.name, x, self.J, x_dot, F, tau, 0.5 * float(x.dot(grad)), math.sqrt(x.dot(x)), self.K, D, None)

@@ -17,14 +17,16 @@ gives H itself).  Valid for 6-row Jacobians (m = 6 <= k columns).
 
 from __future__ import annotations
 
+import math
+
 import eigenpy
 import numpy as np
 import pinocchio as pin
 
-from ..damping import check_damping_ratio, mobility_damping
+from ..damping import check_damping_ratio
 from ..model.robot_model import RobotModel
 from ..model.state import LEVI_CIVITA, WORLD, RobotState
-from .base import Task, TaskEvaluation, check_positive, make_evaluation
+from .base import Task, TaskEvaluation, check_positive, new_evaluation
 
 
 class Manipulability(Task):
@@ -56,6 +58,21 @@ class Manipulability(Task):
         self.k = check_positive(gain, f"{self.name}.gain")
         self.xi = check_damping_ratio(damping_ratio, f"{self.name}.damping_ratio")
         self._S_cols = np.ascontiguousarray(robot.S[:, self.cols])  # (n_pin, k)
+        # constant (read-only) K and activation of the active / inactive case
+        self._K_active, self._zero11 = np.array([[2.0 * self.k]]), np.zeros((1, 1))
+        self._one, self._zero = np.ones(1), np.zeros(1)
+        for a in (self._K_active, self._zero11, self._one, self._zero):
+            a.setflags(write=False)
+        npin = robot.model.nv
+        self._suffix = np.tril(np.ones((npin, npin)), -1)  # (R @ suffix)[:, b] = sum_{j > b} R[:, j]
+        # Columns that are plain Pinocchio coordinates (the usual case: one arm): J S_cols is a
+        # column slice and Bp vanishes outside it, so R is needed on those columns only.
+        rows = np.flatnonzero(np.any(self._S_cols != 0.0, axis=1))
+        self._pin_cols = None
+        if rows.size == self.cols.size and np.array_equal(self._S_cols[rows], np.eye(rows.size)):
+            r0 = int(rows[0])
+            self._pin_cols = slice(r0, r0 + rows.size) if np.array_equal(rows, np.arange(r0, r0 + rows.size)) else rows
+            self._suffix_cols = np.ascontiguousarray(self._suffix[self._pin_cols])
 
     def measure(self, state: RobotState) -> float:
         """m_kin (3.55)."""
@@ -67,45 +84,76 @@ class Manipulability(Task):
 
         dm/dq_b = m sum_j Bp_j . (ad(J_b) J_j) over the chain columns j > b (pin coordinates),
         Bp = (J J^T)^-1 J S_cols^T; with triple products this is
-        w_b . sum_{j>b} (v_j x Bv_j + w_j x Bw_j) + v_b . sum_{j>b} (w_j x Bv_j) (suffix sums).
+        w_b . sum_{j>b} (v_j x Bv_j + w_j x Bw_j) + v_b . sum_{j>b} (w_j x Bv_j) (suffix sums),
+        i.e. dm/dq_b = m J_b . sum_{j>b} R_j with the spatial motion-force cross product
+        R_j = J_j x* Bp_j = (w_j x Bv_j, v_j x Bv_j + w_j x Bw_j).  Per cycle: R = X (J (x) Bp)
+        (one constant (6, 36) matrix X on the column-wise outer products) and the suffix sums
+        as one product with a constant strictly triangular matrix.
         """
         Jp = pin.getJointJacobian(self.robot.model, state.data, self.joint_id, WORLD)  # (6, n_pin)
-        Jc = Jp @ self._S_cols  # (6, k)
-        A = Jc @ Jc.T
-        llt = eigenpy.LLT(A)
-        if llt.info() != eigenpy.ComputationInfo.Success:
+        pc = self._pin_cols
+        Jc = Jp.dot(self._S_cols) if pc is None else Jp[:, pc]  # (6, k)
+        llt = eigenpy.LLT(Jc.dot(Jc.T))
+        if llt.info() != _SUCCESS:
             return 0.0, np.zeros(self.robot.nv)  # singular: m_kin = 0
-        m = float(np.prod(np.diag(llt.matrixL())))  # sqrt(det A) = prod(diag(L))
+        m = math.prod(llt.matrixL().diagonal().tolist())  # sqrt(det A) = prod(diag(L))
         if m <= 0.0:
             return 0.0, np.zeros(self.robot.nv)
-        Bp = llt.solve(Jc) @ self._S_cols.T  # (J J^T)^-1 J S_cols^T, (6, n_pin)
-        X = Jp.reshape(2, 3, -1)  # (v, w) x (xyz) x n_pin
-        Y = Bp.reshape(2, 3, -1)
-        P = np.einsum("ijk,pjn,pkn->ni", LEVI_CIVITA, X, Y)  # v_j x Bv_j + w_j x Bw_j
-        Q = np.einsum("ijk,jn,kn->ni", LEVI_CIVITA, X[1], Y[0])  # w_j x Bv_j
-        Pc = np.cumsum(P[::-1], axis=0)[::-1] - P  # sum over j > b
-        Qc = np.cumsum(Q[::-1], axis=0)[::-1] - Q
-        g_pin = np.einsum("in,ni->n", X[1], Pc) + np.einsum("in,ni->n", X[0], Qc)
-        return m, m * (g_pin @ self.robot.S)
+        Bc = llt.solve(Jc)  # (J J^T)^-1 J, (6, k)
+        if pc is None:
+            Bp = Bc.dot(self._S_cols.T)  # (6, n_pin)
+            R = _CROSS_STAR.dot((Jp[:, None, :] * Bp[None, :, :]).reshape(36, -1))  # (6, n_pin): J_j x* Bp_j
+            Rs = R.dot(self._suffix)
+        else:  # Bp = 0 outside the columns pc: R_j = 0 there
+            R = _CROSS_STAR.dot((Jc[:, None, :] * Bc[None, :, :]).reshape(36, -1))  # (6, k)
+            Rs = R.dot(self._suffix_cols)
+        g_pin = (Jp * Rs).sum(axis=0)  # J_b . sum_{j>b} R_j
+        return m, (m * g_pin).dot(self.robot.S)
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         m, grad_m = self.gradient(state)
-        x = np.array([m])
         active = m < self.m0
         Jm = grad_m[None, :]  # (1, n), reported also when inactive (for the hierarchy)
         e = min(m - self.m0, 0.0)
-        grad = np.array([2.0 * self.k * e])  # dV/dm (3.56)
-        k_loc = 2.0 * self.k if active else 0.0
-        d = float(mobility_damping(grad_m @ state.M_inv @ grad_m, k_loc, self.xi))
-        return make_evaluation(
-            self.name,
-            x,
-            Jm,
-            state,
-            grad,
-            self.k * e * e,
-            np.array([[k_loc]]),
-            np.array([[d]]),
-            abs(e),
-            activation=np.array([1.0 if active else 0.0]),
-        )
+        f = -2.0 * self.k * e  # -dV/dm (3.56)
+        if active:
+            w = float(state.M_inv.dot(grad_m).dot(grad_m))  # J M^-1 J^T = 1 / m_red (3.20)
+            k_loc = 2.0 * self.k
+            d = 2.0 * self.xi * math.sqrt(k_loc / w) if w > 0.0 else 0.0  # (3.23), 1-D
+        else:
+            k_loc = d = 0.0
+        xd = float(grad_m.dot(state.y_dot))
+        F = f - d * xd  # (3.57)
+        tau = grad_m * F
+        xs = np.array([m, xd, F])  # x, x_dot, F as read-only views of one array
+        xs.setflags(write=False)
+        x, x_dot, Fa = xs[0:1], xs[1:2], xs[2:3]
+        if active:
+            K, D, act = self._K_active, np.array([[d]]), self._one
+            D.setflags(write=False)
+        else:
+            K = D = self._zero11
+            act = self._zero
+        Jm.setflags(write=False)
+        tau.setflags(write=False)
+        return new_evaluation(self.name, x, Jm, x_dot, Fa, tau, self.k * e * e, abs(e), K, D, act)
+
+
+def _cross_star() -> np.ndarray:
+    """(6, 36) X with X (a (x) b) = a x* b = (a_w x b_v, a_v x b_v + a_w x b_w) for a, b in R^6 =
+    (v, w) stacked; (a (x) b)[6 i + j] = a_i b_j."""
+    X = np.zeros((6, 36))
+    for r in range(3):
+        for i in range(3):
+            for j in range(3):
+                eps = LEVI_CIVITA[r, i, j]
+                if eps:
+                    X[r, 6 * (3 + i) + j] += eps  # a_w x b_v
+                    X[3 + r, 6 * i + j] += eps  # a_v x b_v
+                    X[3 + r, 6 * (3 + i) + 3 + j] += eps  # a_w x b_w
+    X.setflags(write=False)
+    return X
+
+
+_CROSS_STAR = _cross_star()
+_SUCCESS = eigenpy.ComputationInfo.Success

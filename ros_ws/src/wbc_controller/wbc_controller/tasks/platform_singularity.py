@@ -29,6 +29,8 @@ from ..model.errors import ConfigError
 from ..model.robot_model import RobotModel
 from .base import check_positive
 
+_new = object.__new__
+
 
 @dataclass(frozen=True)
 class Icr:
@@ -69,7 +71,9 @@ def icr(x_dot: float, y_dot: float, theta_dot: float) -> Icr:
             v,
         )
     r = v / abs(theta_dot)
-    return Icr(np.array([r * math.cos(gamma), r * math.sin(gamma)]), r, gamma, v)
+    c = _new(Icr)  # = Icr(p, r, gamma, v) without the frozen dataclass' per-field __setattr__
+    c.__dict__.update(p=np.array([r * math.cos(gamma), r * math.sin(gamma)]), radius=r, gamma=gamma, v=v)
+    return c
 
 
 def j_sap(v: float, gamma: float, theta_dot: float) -> np.ndarray:
@@ -174,13 +178,19 @@ class PlatformSingularityAvoidance:
         return self.wheel_positions + self.leg_deflection[:, None] * self.leg_directions
 
     def compute(self, x_dot: float, y_dot: float, theta_dot: float) -> PlatformCommand:
-        """Singularity-avoidance accelerations for the body-frame velocity (3.25)-(3.40)."""
+        """Singularity-avoidance accelerations for the body-frame velocity (3.25)-(3.40).
+
+        Scalar arithmetic on Python floats (a handful of wheels): the same formulas as
+        ``wheel_points``, ``j_sap`` and ``_leg_acc``, without per-cycle small-array overhead.
+        """
         c = icr(x_dot, y_dot, theta_dot)
         if theta_dot == 0.0 or c.v == 0.0:  # pure translation (ICR at infinity) / rotation (center)
             return PlatformCommand(np.zeros(3), self._leg_acc(None), c, math.inf, -1, 0.0, 0.0, False)
         px, py = float(c.p[0]), float(c.p[1])
         k, d, wx, wy = -1, math.inf, 0.0, 0.0
-        for i, (x, y) in enumerate(self.wheel_points().tolist()):  # nearest wheel (3.30)
+        P, L = self.wheel_positions.tolist(), self.leg_directions.tolist()
+        for i, (lam, (x0, y0), (lx, ly)) in enumerate(zip(self.leg_deflection.tolist(), P, L)):  # nearest wheel (3.30)
+            x, y = x0 + lam * lx, y0 + lam * ly  # p_wheel = p_0 + (lambda - lambda_0) l
             di = math.hypot(px - x, py - y)
             if di < d:
                 k, d, wx, wy = i, di, x, y
@@ -190,20 +200,27 @@ class PlatformSingularityAvoidance:
         F = self.f_max / (self.d0 * self.d0) * s * s  # (3.10)
         V = F * s / 3.0  # (3.8)
         ex, ey = (px - wx) / d, (py - wy) / d  # eta (3.31)
-        (a, b), (cc, dd) = j_sap(c.v, c.gamma, theta_dot).tolist()
+        # J_sap (3.28), as in j_sap()
+        v, sg, at = c.v, math.copysign(1.0, theta_dot), abs(theta_dot)
+        cg, sn = math.cos(c.gamma), math.sin(c.gamma)
+        a, b = -v * sn / at, -sg * v * cg / theta_dot**2
+        cc, dd = v * cg / at, -sg * v * sn / theta_dot**2
         det = a * dd - b * cc  # = v^2 / theta_dot^3 (3.29), != 0 here
         fx, fy = ex * F * 1.0, ey * F * 1.0  # 1 m/(Ns)
         g_dot = (dd * fx - b * fy) / det  # J_sap^-1 eta F (3.32)
         th_dd = (-cc * fx + a * fy) / det
         acc = np.array([-g_dot * y_dot, g_dot * x_dot, th_dd])  # (3.36)
-        lx, ly = self.leg_directions[k]
-        F_w = np.zeros(self.wheel_positions.shape[0])
-        F_w[k] = -(ex * lx + ey * ly) * F  # (3.39)
-        return PlatformCommand(acc, self._leg_acc(F_w), c, d, k, F, V, True)
+        lx, ly = L[k]
+        leg = self._leg_acc(None)
+        leg[k] += -(ex * lx + ey * ly) * F / self.m_w  # F_w of the nearest wheel (3.39), (3.40)
+        cmd = _new(PlatformCommand)  # = PlatformCommand(acc, leg, c, d, k, F, V, True), cheaper
+        cmd.__dict__.update(acc_sap=acc, leg_acc=leg, icr=c, d_sap=d, nearest_wheel=k, force=F, potential=V, active=True)
+        return cmd
 
     def _leg_acc(self, F_w: np.ndarray | None) -> np.ndarray:
         """lambda_ddot_sap = (F_w - d_w lambda_dot - c1 (lambda - lambda_0)^3) / m_w (3.40)."""
-        acc = (-self.d_w * self.leg_rate - self.c1 * self.leg_deflection**3) / self.m_w
+        d_w, c1, m_w = self.d_w, self.c1, self.m_w
+        acc = np.array([(-d_w * r - c1 * lam**3) / m_w for r, lam in zip(self.leg_rate.tolist(), self.leg_deflection.tolist())])
         return acc if F_w is None else acc + F_w / self.m_w
 
     def step_legs(self, leg_acc: np.ndarray, dt: float) -> None:

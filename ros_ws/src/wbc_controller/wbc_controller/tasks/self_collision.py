@@ -21,10 +21,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..damping import check_damping_ratio, mobility_damping
+from ..damping import check_damping_ratio
 from ..model.robot_model import RobotModel
 from ..model.state import LEVI_CIVITA, RobotState
-from .base import Task, TaskEvaluation, check_positive, repulsive_potential, row_mobility
+from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation, ones_readonly
+
+# (9, 3): (p (x) e).reshape(9) @ _CROSS = p x e
+_CROSS = LEVI_CIVITA.transpose(1, 2, 0).reshape(9, 3).copy()
+_CROSS.setflags(write=False)
 
 
 class SelfCollisionAvoidance(Task):
@@ -56,6 +60,11 @@ class SelfCollisionAvoidance(Task):
             a.setflags(write=False)
         # no pair inside d0: a constant, read-only empty evaluation
         self._empty = TaskEvaluation(name, z[0], z[1], z[2], z[3], z[4], 0.0, float("inf"), z[5], z[6], z[7])
+        # (n_pairs, 2, n_pin): support columns of the parent joints of both volumes of every pair
+        self._pair_support = robot.joint_support[robot.geom_parent_joints[robot.pair_geoms]]
+        self._ones_2n = np.ones(2 * n)
+        self._c = self.f_max / (self.d0 * self.d0)
+        self._two_xi = 2.0 * self.xi
 
     def pair_names(self, pair_index: np.ndarray) -> list[tuple[str, str]]:
         """Geometry names of collision pairs (for diagnostics)."""
@@ -69,41 +78,47 @@ class SelfCollisionAvoidance(Task):
         if k == 0:
             return self._empty
         robot = self.robot
-        joints = robot.geom_parent_joints[robot.pair_geoms[cd.pair_index]]  # (k, 2)
+        # Both witness points of every pair, interleaved: rows 2p, 2p+1 = x_i, x_j of pair p.
         e = cd.direction
+        E = e.repeat(2, axis=0)  # (2k, 3)
+        pts = np.concatenate((cd.point_a, cd.point_b), axis=1).reshape(2 * k, 3)
         # e^T (J_v - [p]x J_w) = (e, p x e) . (J_v, J_w): point Jacobian (3.15) projected (3.17);
-        # J_w of a joint = data.J (WORLD, all joints) restricted to the joint's support columns.
-        ca = np.concatenate([e, np.einsum("ijk,nj,nk->ni", LEVI_CIVITA, cd.point_a, e)], axis=1)  # (k, 6)
-        cb = np.concatenate([e, np.einsum("ijk,nj,nk->ni", LEVI_CIVITA, cd.point_b, e)], axis=1)
-        dJ = state.data.J  # (6, n_pin)
-        Ji = ((ca @ dJ) * robot.joint_support[joints[:, 0]]) @ robot.S  # (k, n) (3.18)
-        Jj = ((cb @ dJ) * robot.joint_support[joints[:, 1]]) @ robot.S
-        J = Jj - Ji  # (k, n): d_dot = z_j_dot - z_i_dot
-        V, F_sca, k_loc = repulsive_potential(cd.distance, self.d0, self.f_max)
-        Minv = state.M_inv
-        # reflected masses m_i = 1 / (J_i M^-1 J_i^T) (3.20); mu^-1 = 1/m_i + 1/m_j
-        w_i = row_mobility(Ji, Minv)
-        w_j = row_mobility(Jj, Minv)
-        c = mobility_damping(w_i + w_j, k_loc, self.xi)  # = pair_damping(m_i, m_j, k, xi)
-        x = np.array(cd.distance)
-        x_dot = J @ state.y_dot
+        # J of a joint = data.J (WORLD, all joints) restricted to the joint's support columns.
+        pxe = (pts[:, :, None] * E[:, None, :]).reshape(2 * k, 9).dot(_CROSS)  # rows p x e
+        Ce = np.concatenate((E, pxe), axis=1)  # (2k, 6)
+        mask = self._pair_support[cd.pair_index].reshape(2 * k, -1)  # support columns of each point's joint
+        Jz = (Ce.dot(state.data.J) * mask).dot(robot.S)  # (2k, n): rows J_i, J_j (3.18)
+        J = Jz[1::2] - Jz[0::2]  # (k, n): d_dot = z_j_dot - z_i_dot
+        # reflected masses m = 1 / (J_z M^-1 J_z^T) (3.20); per pair mu^-1 = 1/m_i + 1/m_j
+        w = (Jz.dot(state.M_inv) * Jz).reshape(k, -1).dot(self._ones_2n)
+        # (3.8), (3.10), (3.22) (as repulsive_potential; all k pairs have d < d0)
+        x = cd.distance  # read-only already
+        sgap = self.d0 - x
+        cs = self._c * sgap
+        F_sca = cs * sgap
+        k_loc = 2.0 * cs
+        # closed form of (3.23) for (3.13), (3.22): c = 2 xi sqrt(k mu) = pair_damping(m_i, m_j, k, xi)
+        if min(w.tolist()) > 0.0:
+            c = self._two_xi * np.sqrt(k_loc / w)
+        else:  # a pair whose points cannot move along e: nothing to damp (mobility_damping)
+            c = self._two_xi * np.sqrt(np.divide(k_loc, w, out=np.zeros(k), where=w > 0.0))
+        x_dot = J.dot(state.y_dot)
         F = F_sca - c * x_dot
-        tau = J.T @ F
-        K = np.diag(k_loc)
-        D = np.diag(c)
-        act = np.ones(k)
-        for a in (x, J, x_dot, F, tau, K, D, act):
+        tau = F.dot(J)  # (3.24) = J_d^T F
+        (K, D), act = diag_pair_readonly(k_loc, c), ones_readonly(k)
+        for a in (J, x_dot, F, tau):
             a.setflags(write=False)
-        return TaskEvaluation(
-            name=self.name,
-            x=x,
-            J=J,
-            x_dot=x_dot,
-            F=F,
-            tau=tau,
-            potential=float(V.sum()),
-            error_norm=float(np.min(x)),  # closest distance [m]
-            K=K,
-            D=D,
-            activation=act,
+        xl = x.tolist()
+        return new_evaluation(
+            self.name,
+            x,
+            J,
+            x_dot,
+            F,
+            tau,
+            float(F_sca.dot(sgap)) / 3.0,  # sum of (3.8)
+            min(xl),  # closest distance [m]
+            K,
+            D,
+            act,
         )

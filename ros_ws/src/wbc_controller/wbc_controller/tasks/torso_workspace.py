@@ -29,11 +29,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..damping import check_damping_ratio, mobility_damping
+from ..damping import check_damping_ratio
 from ..model.errors import ConfigError
 from ..model.robot_model import RobotModel
 from ..model.state import RobotState
-from .base import Task, TaskEvaluation, check_positive, repulsive_potential, row_mobility
+from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation, ones_readonly
 
 DEG = math.pi / 180.0
 
@@ -217,6 +217,17 @@ class TorsoWorkspace(Task):
         self.tau3_arcs = torque3_arcs(self.l2, self.l3, self.f_load, self.alpha, *self.tau3_limits) if self.tau3_limits else []
         self.arcs = arcs + self.tau3_arcs
         self.lines = torque2_lines(self.f_load, self.alpha, *self.tau2_limits) if self.tau2_limits else []
+        self._arc_data, self._arc_src = self._flatten_arcs(), self.arcs
+
+    def _flatten_arcs(self) -> list[tuple]:
+        """Per arc the constants of ``Arc.distance`` / ``Arc.side`` as one flat tuple (per-cycle
+        loop without attribute lookups or method calls; same arithmetic, same results)."""
+        out = []
+        for a in self.arcs:
+            (cx, cz), r, (lo, hi) = a.center, a.radius, a.angle_range
+            ends = tuple((cx + r * math.sin(e), cz + r * math.cos(e)) for e in (lo, hi))
+            out.append((a.name, cx, cz, r, lo, hi - lo, ends, a.side_q2, a.side_q3, a.side_phi, a.phi_ref, a.side_offset))
+        return out
 
     def center_point(self, q2: float, q3: float) -> tuple[np.ndarray, np.ndarray]:
         """p_t (3.42) [m] and J_t (3.43) (2, 2)."""
@@ -242,12 +253,28 @@ class TorsoWorkspace(Task):
         px = self.l2 * math.sin(q2) + self.l3 * math.sin(phi)  # (3.42)
         pz = self.l2 * math.cos(q2) + self.l3 * math.cos(phi)
         out = []
-        for arc in self.arcs:
-            dist, gx, gz = arc.distance(px, pz)
-            if arc.side(q2, q3) >= 0.0:
-                out.append((arc.name, dist, (gx, gz)))
+        if self._arc_src is not self.arcs or len(self._arc_data) != len(self.arcs):  # arcs changed: refresh
+            self._arc_data, self._arc_src = self._flatten_arcs(), self.arcs
+        two_pi, hypot = 2.0 * math.pi, math.hypot
+        for name, cx, cz, r, lo, span, ends, sq2, sq3, sphi, phi_ref, soff in self._arc_data:
+            # Arc.distance, inlined
+            rx, rz = px - cx, pz - cz
+            rho = hypot(rx, rz)
+            if rho > 1e-12 and (math.atan2(rx, rz) - lo) % two_pi <= span:
+                sg = 1.0 if rho >= r else -1.0
+                dist, gx, gz = abs(rho - r), sg * rx / rho, sg * rz / rho
+            else:  # nearest end point of the arc
+                dist, gx, gz = math.inf, 0.0, 0.0
+                for ecx, ecz in ends:
+                    ex, ez = px - ecx, pz - ecz
+                    de = hypot(ex, ez)
+                    if de < dist:
+                        dist, gx, gz = de, ex / max(de, 1e-12), ez / max(de, 1e-12)
+            # Arc.side, inlined
+            if sq2 * q2 + sq3 * q3 + sphi * _wrap(phi - phi_ref) + soff >= 0.0:
+                out.append((name, dist, (gx, gz)))
             else:
-                out.append((arc.name, -dist, (-gx, -gz)))
+                out.append((name, -dist, (-gx, -gz)))
         if self.tau3_arcs and self.tau3_limits is not None:
             # tau_min is a union constraint (|phi - alpha| >= a): its arcs count as violated only if
             # tau_3 < tau_min, and then only the nearer arc repels.
@@ -267,28 +294,57 @@ class TorsoWorkspace(Task):
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         y = state.y
-        q2, q3 = float(y[self.i2]), float(y[self.i3])
-        rows = [(nm, d, g) for nm, d, g in self.boundary_distances(q2, q3) if d < self.d0]
-        self.active_boundaries = tuple(nm for nm, _, _ in rows)
+        i2, i3 = self.i2, self.i3
+        q2, q3 = y.item(i2), y.item(i3)
+        d0 = self.d0
+        rows = [r for r in self.boundary_distances(q2, q3) if r[1] < d0]
+        self.active_boundaries = tuple(r[0] for r in rows)
         m, n = len(rows), self.robot.nv
         if m == 0:
             return self._empty
-        _, Jt = self.center_point(q2, q3)
-        x = np.array([d for _, d, _ in rows])
-        Jq = np.array([g for _, _, g in rows]) @ Jt  # (m, 2) w.r.t. (q_t2, q_t3) (3.43)
+        # J_t (3.43), the (q_t2, q_t3) block of M^-1 and y_dot: scalars (J has two columns only)
+        l2, l3 = self.l2, self.l3
+        phi = q2 + q3
+        cp, sp = math.cos(phi), math.sin(phi)
+        j00, j01 = l2 * math.cos(q2) + l3 * cp, l3 * cp
+        j10, j11 = -l2 * math.sin(q2) - l3 * sp, -l3 * sp
+        Mi = state.M_inv
+        a, b, c = Mi.item(i2, i2), Mi.item(i2, i3) + Mi.item(i3, i2), Mi.item(i3, i3)
+        yd2, yd3 = state.y_dot.item(i2), state.y_dot.item(i3)
+        cf = self.f_max / (d0 * d0)
+        two_xi = 2.0 * self.xi
+        xs, J2, J3, xds, Fs, ks, cs = [], [], [], [], [], [], []
+        V = t2 = t3 = 0.0
+        for _, d, (gx, gz) in rows:
+            u, w = gx * j00 + gz * j10, gx * j01 + gz * j11  # J_b = n_b^T J_t
+            s_ = d0 - d  # > 0: active
+            F_rep = cf * s_ * s_  # (3.10)
+            k = 2.0 * cf * s_  # local stiffness (3.22)
+            V += F_rep * s_ / 3.0  # (3.8)
+            mob = u * u * a + u * w * b + w * w * c  # J_b M^-1 J_b^T = 1 / m_b (3.20)
+            damp = two_xi * math.sqrt(k / mob) if mob > 0.0 else 0.0  # (3.23), 1-D
+            xd = u * yd2 + w * yd3
+            F = F_rep - damp * xd  # (3.53) without gravity
+            t2 += u * F
+            t3 += w * F
+            xs.append(d)
+            J2.append(u)
+            J3.append(w)
+            xds.append(xd)
+            Fs.append(F)
+            ks.append(k)
+            cs.append(damp)
+        x = np.array(xs)
         J = np.zeros((m, n))
-        J[:, self._idx] = Jq
-        V, F_rep, k_loc = repulsive_potential(x, self.d0, self.f_max)
-        Minv = state.M_inv[np.ix_(self._idx, self._idx)]  # J has only the two torso columns
-        c = mobility_damping(row_mobility(Jq, Minv), k_loc, self.xi)  # (3.20), (3.23)
-        x_dot = Jq @ state.y_dot[self._idx]
-        F = F_rep - c * x_dot
+        J[:, i2] = J2
+        J[:, i3] = J3
         tau = np.zeros(n)
-        tau[self._idx] = Jq.T @ F
-        K, D, act = np.diag(k_loc), np.diag(c), np.ones(m)
-        for a in (x, J, x_dot, F, tau, K, D, act):
-            a.setflags(write=False)
-        return TaskEvaluation(self.name, x, J, x_dot, F, tau, float(V.sum()), float(x.min()), K, D, act)
+        tau[i2], tau[i3] = t2, t3
+        x_dot, F = np.array(xds), np.array(Fs)
+        (K, D), act = diag_pair_readonly(ks, cs), ones_readonly(m)
+        for arr in (x, J, x_dot, F, tau):
+            arr.setflags(write=False)
+        return new_evaluation(self.name, x, J, x_dot, F, tau, V, min(xs), K, D, act)
 
 
 def _interval(v, key: str) -> tuple[float, float]:
