@@ -30,7 +30,8 @@ def lockstep_sim(launch, graph):
 
 def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
     """Sec. 6.2 experiment #1: Delta x = 0.2 m, k_tra = 500 N/m (config/hierarchies/justin_default.yaml)."""
-    from geometry_msgs.msg import PoseStamped
+    from geometry_msgs.msg import PointStamped, PoseStamped
+    from visualization_msgs.msg import Marker, MarkerArray
     from wbc_msgs.msg import CartesianTrajectory, CartesianTrajectoryPoint
 
     truth: list = []
@@ -38,6 +39,10 @@ def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
     graph.node.create_subscription(PoseStamped, "/tool_poses/right", truth.append, 100)
     graph.node.create_subscription(PoseStamped, "/wbc/tcp_pose/right_tcp", commanded.append, 100)
     pub = graph.node.create_publisher(CartesianTrajectory, "/cartesian_trajectory", 10)
+    markers: list = []
+    icrs: list = []
+    graph.node.create_subscription(MarkerArray, "/wbc/collision_markers", markers.append, 10)
+    graph.node.create_subscription(PointStamped, "/wbc/icr", icrs.append, 100)
     start_controller(launch, graph)
     lockstep_sim(launch, graph)
     graph.spin_until(lambda: len(truth) > 100 and commanded, 60.0, "0.5 s of closed-loop lockstep")
@@ -63,6 +68,11 @@ def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
           f"overshoot {max(0.0, (p[after, 0] - goal[0]).max()):.4f} m")
     assert e_end < 0.03  # PD impedance: a small steady-state error remains (Sec. 6.2)
     assert abs(e_half - e_end) < 0.01  # settled within 0.5 s (Fig. 6.4)
+    # the collision model for viewers: 27 volumes (capsules as cylinder + 2 spheres) and a pair list
+    volumes = [m for m in markers[-1].markers if m.ns == "collision_volumes"]
+    assert sum(m.type == Marker.CYLINDER for m in volumes) + sum(m.type == Marker.SPHERE for m in volumes) >= 27
+    assert next(m for m in markers[-1].markers if m.ns == "active_pairs").type == Marker.LINE_LIST
+    assert icrs and all(math.isfinite(m.point.x) and math.isfinite(m.point.y) for m in icrs)  # the base moved
 
 
 def test_watchdog_holds_within_timeout_and_resumes(launch, graph):

@@ -7,7 +7,9 @@ state (joint states and odometry with the same stamp) with
   (sensor_msgs/JointState, name + effort, stamped with the state's stamp: what a lockstep sim waits for).
 Publishes every ``publish_decimation``-th cycle /storage_functions (wbc_msgs/StorageFunctions),
 /hierarchy_state (wbc_msgs/HierarchyState), /wbc/tcp_pose/<task> (PoseStamped) and
-/wbc/tcp_wrench/<task> (WrenchStamped, commanded, tool frame); /diagnostics at 4 Hz (wall).
+/wbc/tcp_wrench/<task> (WrenchStamped, commanded, tool frame), /wbc/icr (PointStamped, ICR of the
+commanded base twist in the base frame, when finite); every ``marker_decimation``-th cycle
+/wbc/collision_markers (visualization_msgs/MarkerArray: volumes and close pairs); /diagnostics at 4 Hz.
 Subscribes /cartesian_trajectory (wbc_msgs/CartesianTrajectory). Services /set_hierarchy
 (wbc_msgs/SetHierarchy) and /emergency_stop (std_srvs/SetBool: true holds, false releases).
 
@@ -29,7 +31,7 @@ import pinocchio as pin
 import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import PoseStamped, TwistStamped, WrenchStamped
+from geometry_msgs.msg import Point, PointStamped, PoseStamped, TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy._rclpy_pybind11 import RCLError
@@ -37,13 +39,16 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
+from visualization_msgs.msg import Marker, MarkerArray
 from wbc_msgs.msg import CartesianTrajectory, HierarchyState, LevelStorage, StorageFunctions, TaskState
 from wbc_msgs.srv import SetHierarchy
 
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
 from .model import ConfigError
+from .tasks import icr
 from .trajectory import CartesianTrajectory as Trajectory
 from .trajectory import TrajectoryError, TrajectoryPoint
+from .visualization import close_pairs, collision_volumes
 from .whole_body import ControllerConfig, NonFiniteOutput, WholeBodyController
 
 _ROOT = os.environ.get("WBC_ROOT", ".")
@@ -65,7 +70,9 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     "control_period": (0.001, "cycle period used by the admittance and the rates [s]"),
     "state_timeout": (0.05, "watchdog: wall time without a new state before holding [s]"),
     "hold_damping": (5.0, "joint damping of the hold command [N m s/rad]"),
-    "publish_decimation": (10, "publish storage functions, hierarchy state, TCP poses/wrenches every N cycles"),
+    "publish_decimation": (10, "publish storage functions, hierarchy state, TCP poses/wrenches, ICR every N cycles"),
+    "marker_decimation": (100, "publish the collision-volume MarkerArray every N cycles (0 = never)"),
+    "marker_distance": (0.15, "pairs closer than this are drawn as active [m]"),
     "base_frame": ("base_link", "frame of the base twist command"),
 }
 
@@ -150,6 +157,8 @@ class ControllerNode(Node):
         self.state_timeout = float(p["state_timeout"])
         self.hold_damping = float(p["hold_damping"])
         self.decimation = max(1, int(p["publish_decimation"]))
+        self.marker_decimation = max(0, int(p["marker_decimation"]))
+        self.marker_distance = float(p["marker_distance"])
         self.base_frame = p["base_frame"]
 
         self._js: JointState | None = None
@@ -170,6 +179,8 @@ class ControllerNode(Node):
         self.pub_storage = self.create_publisher(StorageFunctions, "/storage_functions", 10)
         self.pub_hier = self.create_publisher(HierarchyState, "/hierarchy_state", 10)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
+        self.pub_icr = self.create_publisher(PointStamped, "/wbc/icr", 10)
+        self.pub_markers = self.create_publisher(MarkerArray, "/wbc/collision_markers", 1)
         self._tcp_pubs: dict[str, tuple] = {}
         self.create_subscription(JointState, "/joint_states", self._on_joint_states, 10)
         self.create_subscription(Odometry, "/odom", self._on_odom, 10)
@@ -233,6 +244,8 @@ class ControllerNode(Node):
         self._cycles += 1
         if self._cycles % self.decimation == 0:
             self._publish_state(js.header.stamp, out)
+        if self.marker_decimation and self._cycles % self.marker_decimation == 0:
+            self.pub_markers.publish(collision_markers(self.ctl.last_state, self.marker_distance, js.header.stamp))
 
     def _send(self, stamp: Time, torques: dict[str, float], twist) -> None:
         tw = TwistStamped()
@@ -314,6 +327,12 @@ class ControllerNode(Node):
                               error_norm=r.error_norm, potential=r.potential,
                               projected_torque_ratio=min(r.projected_torque_ratio, 1e6)) for r in out.tasks]
         self.pub_hier.publish(hs)
+        c = icr(*out.base_twist)  # (3.25)-(3.27) of the commanded base twist, base frame
+        if np.all(np.isfinite(c.p)):
+            pt = PointStamped()
+            pt.header.stamp, pt.header.frame_id = stamp, self.base_frame
+            pt.point.x, pt.point.y = float(c.p[0]), float(c.p[1])
+            self.pub_icr.publish(pt)
         for task, pose in out.tool_poses.items():
             pub_pose, pub_wrench = self._tcp_publishers(task)
             ps = PoseStamped()
@@ -345,6 +364,40 @@ class ControllerNode(Node):
             values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])])
         diag.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(diag)
+
+
+def collision_markers(state, d_max: float, stamp: Time) -> MarkerArray:
+    """The swept-sphere volumes (green) and the pairs closer than ``d_max`` (red lines)."""
+    markers = MarkerArray()
+    mid = 0
+    for vol in collision_volumes(state):
+        parts = [(vol.transform_world_volume, Marker.SPHERE, 2 * vol.radius, 2 * vol.radius)]
+        if vol.kind == "capsule":
+            half = pin.SE3(np.eye(3), np.array([0.0, 0.0, vol.length / 2]))
+            parts = [(vol.transform_world_volume, Marker.CYLINDER, 2 * vol.radius, vol.length),
+                     (vol.transform_world_volume * half, Marker.SPHERE, 2 * vol.radius, 2 * vol.radius),
+                     (vol.transform_world_volume * half.inverse(), Marker.SPHERE, 2 * vol.radius, 2 * vol.radius)]
+        for pose, kind, width, height in parts:
+            m = Marker(ns="collision_volumes", id=mid, type=kind, action=Marker.ADD)
+            m.header.stamp, m.header.frame_id = stamp, "world"
+            m.pose.position.x, m.pose.position.y, m.pose.position.z = (float(v) for v in pose.translation)
+            q = _quat_xyzw(pose.rotation)
+            m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w = (float(v) for v in q)
+            m.scale.x = m.scale.y = float(width)
+            m.scale.z = float(height)
+            m.color.r, m.color.g, m.color.b, m.color.a = 0.2, 0.8, 0.2, 0.3
+            markers.markers.append(m)
+            mid += 1
+    lines = Marker(ns="active_pairs", id=0, type=Marker.LINE_LIST, action=Marker.ADD)
+    lines.header.stamp, lines.header.frame_id = stamp, "world"
+    lines.pose.orientation.w = 1.0
+    lines.scale.x = 0.01
+    lines.color.r, lines.color.a = 1.0, 1.0
+    for pair in close_pairs(state, d_max):
+        for p in (pair.point_a, pair.point_b):
+            lines.points.append(Point(x=float(p[0]), y=float(p[1]), z=float(p[2])))
+    markers.markers.append(lines)
+    return markers
 
 
 def _quat_xyzw(R: np.ndarray) -> np.ndarray:

@@ -166,6 +166,7 @@ class WholeBodyController:
         # gravity is added with the admittance's upper-body law, so the hierarchy gives none
         self._multi_level = MultiLevelComplianceController(coriolis_compensation=True, gravity_compensation=False)
         self._J_prev: dict[tuple[int, int], np.ndarray] = {}
+        self.last_state = None  # the RobotState of the last cycle (for visualization)
         self._active = self.build(spec)
         self._previous: _Active | None = None
         self._blend: TimedTransition | None = None
@@ -323,7 +324,7 @@ class WholeBodyController:
 
     def compute(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float) -> ControlOutput:
         """One control cycle at time ``t`` [s] with period ``dt`` [s]. Raises NonFiniteOutput."""
-        state = self.robot.state(y, y_dot)
+        state = self.last_state = self.robot.state(y, y_dot)
         if not self._targets_set:  # new hierarchy or recovery: springs start relaxed at the current state
             for lvl in self._active.levels:
                 for _, task in lvl:
