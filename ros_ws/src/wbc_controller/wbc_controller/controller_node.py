@@ -231,7 +231,8 @@ class ControllerNode(Node):
             self._holding_reason = ""
         start = time.perf_counter()
         try:
-            out = self.ctl.compute(y, y_dot, t, self.dt)
+            publish = (self._cycles + 1) % self.decimation == 0
+            out = self.ctl.compute(y, y_dot, t, self.dt, storages=publish)
         except NonFiniteOutput as err:
             self._counts["non_finite"] += 1
             self._last_rejection = str(err)

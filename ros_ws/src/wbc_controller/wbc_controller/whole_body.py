@@ -172,7 +172,7 @@ class WholeBodyController:
         self._blend: TimedTransition | None = None
         self._trajectories: dict[str, CartesianTrajectory] = {}
         self._targets_set = False
-        self._last_storage: dict[str, float] = {}
+        self._last_storage: dict[str, tuple[float, float]] = {}  # name -> (t, S) of the last report
         self._last_cmd = np.zeros(3)
 
     # ------------------------------------------------------------------ hierarchy
@@ -273,26 +273,38 @@ class WholeBodyController:
                                              "base_yaw": wz})
         return y, y_dot
 
-    def _evaluate(self, active: _Active, state, dt: float):
+    @staticmethod
+    def _level(evals, name: str) -> HierarchyLevel:
+        """One hierarchy level from its tasks' evaluations (stacked rows, summed torques)."""
+        if len(evals) == 1:
+            e = evals[0]
+            return HierarchyLevel(e.J, e.tau, None, e.activation, name)
+        acts = [e.activation for e in evals]
+        a = None
+        if any(x is not None for x in acts):
+            a = np.concatenate([np.ones(e.dim) if x is None else x for e, x in zip(evals, acts)])
+        return HierarchyLevel(np.vstack([e.J for e in evals]), np.sum([e.tau for e in evals], axis=0), None, a, name)
+
+    def _evaluate(self, active: _Active, state, dt: float, storages: bool = True):
         """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals).
 
-        ``storages`` is a list of (kinetic, potential, rate or None) per level.
+        ``storages`` is a list of (kinetic, potential, rate or None) per level; with
+        ``storages=False`` the kinetic parts of the projector stack are skipped (None).
         """
         evals = [[obj.evaluate(state) for _, obj in tasks] for tasks in active.levels]
         potentials = [sum(e.potential for e in level) for level in evals]
         if self.config.formulation == "multi_level":
             return (*self._combine_multi_level(active, state, evals, dt), evals)
-        levels = [HierarchyLevel.stack([HierarchyLevel.from_task(e) for e in level], name=active.spec.levels[i].name)
-                  for i, level in enumerate(evals)]
+        levels = [self._level(level, active.spec.levels[i].name) for i, level in enumerate(evals)]
         result = active.hierarchy.evaluate(levels, state.M)
-        storages = []
+        out = []
         for lvl, V in zip(levels, potentials):
-            T = 0.0
-            if lvl.dim:  # the level's task-space kinetic energy, Lambda_i = (J_i M^-1 J_i^T)^+
+            T = 0.0 if storages else None
+            if storages and lvl.dim:  # the level's task-space kinetic energy, Lambda_i = (J_i M^-1 J_i^T)^+
                 x_dot = lvl.J @ state.y_dot
                 T = 0.5 * float(x_dot @ np.linalg.pinv(lvl.J @ state.M_inv @ lvl.J.T, rcond=1e-8) @ x_dot)
-            storages.append((T, V, None))
-        return np.array(result.tau), np.array(result.ratios), storages, evals
+            out.append((T, V, None))
+        return np.array(result.tau), np.array(result.ratios), out, evals
 
     def _combine_multi_level(self, active: _Active, state, evals, dt: float):
         """(5.58)-(5.60) with the storages (5.64)/(5.65); J_dot by a backward difference over the cycle."""
@@ -322,8 +334,12 @@ class WholeBodyController:
         storages = [(st.kinetic, st.potential, st.rate) for st in out.storages]
         return np.array(out.tau), np.array(ratios), storages
 
-    def compute(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float) -> ControlOutput:
-        """One control cycle at time ``t`` [s] with period ``dt`` [s]. Raises NonFiniteOutput."""
+    def compute(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float, storages: bool = True) -> ControlOutput:
+        """One control cycle at time ``t`` [s] with period ``dt`` [s]. Raises NonFiniteOutput.
+
+        ``storages=False`` skips the per-level storage functions (``levels`` is empty then): a node
+        that publishes them at a decimated rate computes them only when it publishes.
+        """
         state = self.last_state = self.robot.state(y, y_dot)
         if not self._targets_set:  # new hierarchy or recovery: springs start relaxed at the current state
             for lvl in self._active.levels:
@@ -337,7 +353,7 @@ class WholeBodyController:
             task = self.cartesian_tasks().get(name)
             if task is not None:
                 task.set_target(traj.pose(t))
-        tau_h, ratios, storages, evals = self._evaluate(self._active, state, dt)
+        tau_h, ratios, level_storages, evals = self._evaluate(self._active, state, dt, storages)
         progress = 1.0
         if self._blend is not None and self._previous is not None:
             progress = self._blend.value(t)
@@ -346,7 +362,7 @@ class WholeBodyController:
             else:
                 old = self._evaluate(self._previous, state, dt)[0]
                 tau_h = (1.0 - progress) * old + progress * tau_h
-        V_total = float(sum(V for _, V, _ in storages))
+        V_total = float(sum(V for _, V, _ in level_storages))
         out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
         tau = np.array(out.tau_q)
         saturated = int(np.count_nonzero(np.abs(tau) > self.tau_max))
@@ -354,7 +370,9 @@ class WholeBodyController:
         twist = self._limit_base(np.array(out.base_velocity_command), y[2], dt)
         if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(twist))):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
-        return self._report(state, ratios, storages, evals, tau, twist, out, progress, saturated, dt)
+        if not storages:
+            level_storages = []
+        return self._report(state, ratios, level_storages, evals, tau, twist, out, progress, saturated, t)
 
     def _limit_base(self, v_world: np.ndarray, yaw: float, dt: float) -> tuple[float, float, float]:
         c, s = math.cos(yaw), math.sin(yaw)
@@ -373,7 +391,7 @@ class WholeBodyController:
         self._last_cmd = self._last_cmd + dv
         return tuple(float(x) for x in self._last_cmd)
 
-    def _report(self, state, ratios, storages, evals, tau, twist, out, progress, saturated, dt):
+    def _report(self, state, ratios, storages, evals, tau, twist, out, progress, saturated, t):
         tasks, tool_poses, tool_wrenches = [], {}, {}
         for i, (specs_objs, level_evals) in enumerate(zip(self._active.levels, evals)):
             for (spec, obj), e in zip(specs_objs, level_evals):
@@ -383,19 +401,20 @@ class WholeBodyController:
                 if isinstance(obj, CartesianImpedance):
                     tool_poses[spec.name] = state.frame_pose(obj.frame_id)
                     tool_wrenches[spec.name] = np.array(e.F)
-        reports = [self._storage_report(self._active.spec.levels[i].name, T, V, dt, rate)
+        reports = [self._storage_report(self._active.spec.levels[i].name, T, V, t, rate)
                    for i, (T, V, rate) in enumerate(storages)]
-        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, dt, rate=out.storage_rate)
+        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, t, rate=out.storage_rate)
         torques = dict(zip(self.motor_joints, (float(v) for v in tau)))
         return ControlOutput(torques, twist, tuple(tasks), tuple(reports), mobile, tool_poses, tool_wrenches,
                              progress, saturated)
 
-    def _storage_report(self, name, kinetic, potential, dt, rate=None) -> LevelStorageReport:
+    def _storage_report(self, name, kinetic, potential, t, rate=None) -> LevelStorageReport:
+        """S = kinetic + potential; without a given rate, the backward difference since the last report."""
         S = kinetic + potential
         if rate is None:
             last = self._last_storage.get(name)
-            rate = 0.0 if last is None else (S - last) / dt
-        self._last_storage[name] = S
+            rate = 0.0 if last is None or t <= last[0] else (S - last[1]) / (t - last[0])
+        self._last_storage[name] = (t, S)
         return LevelStorageReport(name, float(S), float(rate), float(kinetic), float(potential))
 
     def hold(self, y: np.ndarray, y_dot: np.ndarray, damping: float) -> dict[str, float]:
