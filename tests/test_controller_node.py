@@ -215,3 +215,46 @@ def test_malformed_requests_are_rejected_while_the_running_hierarchy_goes_on(lau
     p_after = poses[-1].pose.position
     moved = math.dist((p_before.x, p_before.y, p_before.z), (p_after.x, p_after.y, p_after.z))
     assert moved < 0.005, f"the TCP moved {moved * 1e3:.1f} mm"
+
+
+def test_push_and_release_of_the_tcp_with_the_base_compensating(launch, graph):
+    """Sec. 6.2 experiment #3 (Fig. 6.7): the TCP is pushed away and released; the base compensates."""
+    from geometry_msgs.msg import PoseStamped, WrenchStamped
+    from nav_msgs.msg import Odometry
+
+    truth: list = []
+    odom: list = []
+    graph.node.create_subscription(PoseStamped, "/tool_poses/right", truth.append, 100)
+    graph.node.create_subscription(Odometry, "/odom", odom.append, 100)
+    push = graph.node.create_publisher(WrenchStamped, "/sim/external_wrench", 10)
+    start_controller(launch, graph)
+    lockstep_sim(launch, graph)
+    graph.spin_until(lambda: len(truth) > 60 and push.get_subscription_count(), 60.0, "0.3 s of closed loop")
+
+    def now() -> float:
+        return stamp_s(truth[-1].header.stamp)
+
+    def position(m) -> np.ndarray:
+        return np.array([m.pose.position.x, m.pose.position.y, m.pose.position.z])
+
+    goal, t_push, x0 = position(truth[-1]), now(), odom[-1].pose.pose.position.x
+    w = WrenchStamped()
+    w.header.frame_id = "right_hand"
+    w.wrench.force.x = 30.0  # [N] forward, for 1 s
+    push.publish(w)
+    graph.spin_until(lambda: now() > t_push + 1.0, 60.0, "1 s of pushing")
+    pushed = np.linalg.norm(position(truth[-1]) - goal)
+    base_shift = odom[-1].pose.pose.position.x - x0
+    push.publish(WrenchStamped(header=w.header))  # release
+    t_release = now()
+    graph.spin_until(lambda: now() > t_release + 1.5, 60.0, "1.5 s after the release")
+    after = np.linalg.norm(position(truth[-1]) - goal)
+    base_speed = abs(odom[-1].twist.twist.linear.x)
+    print(f"push: TCP displaced {pushed * 1e3:.1f} mm, base moved {base_shift * 1e3:.1f} mm; "
+          f"1.5 s after release: TCP error {after * 1e3:.1f} mm, base speed {base_speed * 1e3:.1f} mm/s")
+    assert pushed > 0.01  # the 30 N push displaces the compliant TCP
+    # the base compensates the TCP error (Fig. 6.7): the impedance's reaction to the displacement drives
+    # the admittance, and the base moves the arm back toward the goal, i.e. against the push
+    assert base_shift < -0.005
+    assert after < 0.5 * pushed  # released: the impedance pulls the TCP back
+    assert base_speed < 0.05  # and the base comes to rest

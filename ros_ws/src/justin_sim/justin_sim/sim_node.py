@@ -9,7 +9,8 @@ Topics (see the package README for QoS and rates):
   subscribed  /joint_effort_command (sensor_msgs/JointState: name + effort [N m]),
               /cmd_vel (geometry_msgs/TwistStamped, base frame), /leg_length_command
               (sensor_msgs/JointState: leg joint names + position [m]), /head_command
-              (sensor_msgs/JointState: head_pan/head_tilt + position [rad])
+              (sensor_msgs/JointState: head_pan/head_tilt + position [rad]), /sim/external_wrench
+              (geometry_msgs/WrenchStamped: world-frame push on body header.frame_id; zeros clear it)
 
 Modes: ``realtime`` paces physics by the wall clock; ``lockstep`` publishes the state of step k
 and waits (at most ``lockstep_timeout`` of wall time) for the effort command stamped with that
@@ -139,6 +140,7 @@ class SimNode(Node):
         self.create_subscription(TwistStamped, "/cmd_vel", self._on_twist, 10)
         self.create_subscription(JointState, "/leg_length_command", self._on_legs, 10)
         self.create_subscription(JointState, "/head_command", self._on_head, 10)
+        self.create_subscription(WrenchStamped, "/sim/external_wrench", self._on_external_wrench, 10)
         self.create_timer(float(p["diagnostics_period"]), self.publish_diagnostics)
         self.get_logger().info(
             f"justin_sim: scene {self.config.scene!r}, {self.mode}, dt {self.config.timestep} s, "
@@ -198,6 +200,19 @@ class SimNode(Node):
             self.sim.set_head(cmd["head_pan"], cmd["head_tilt"])
         except SimError as err:
             self._reject("head_command", str(err))
+
+    def _on_external_wrench(self, msg: WrenchStamped) -> None:
+        """A scripted push (e.g. a human, Sec. 6.2 #3): force [N] and torque [N m] in the world frame
+        at the COM of body ``header.frame_id``, held until the next message; all zeros clears it."""
+        f, t = msg.wrench.force, msg.wrench.torque
+        values = (f.x, f.y, f.z, t.x, t.y, t.z)
+        try:
+            if not any(values):
+                self.sim.clear_external_wrenches()
+            else:
+                self.sim.apply_external_wrench(msg.header.frame_id, values[:3], values[3:])
+        except SimError as err:
+            self._reject("external_wrench", str(err))
 
     # ------------------------------------------------------------------ state
     def publish_state(self) -> None:
