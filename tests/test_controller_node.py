@@ -258,3 +258,60 @@ def test_push_and_release_of_the_tcp_with_the_base_compensating(launch, graph):
     assert base_shift < -0.005
     assert after < 0.5 * pushed  # released: the impedance pulls the TCP back
     assert base_speed < 0.05  # and the base comes to rest
+
+
+def test_forward_and_back_ends_in_another_null_space_configuration(launch, graph):
+    """Sec. 6.2 experiment #2 (Fig. 6.5, 6.6), shortened: the right TCP goes 0.5 m forward and back;
+    the robot returns to the TCP pose in a different configuration, with the subtasks' contributions
+    published all along."""
+    from geometry_msgs.msg import PoseStamped
+    from nav_msgs.msg import Odometry
+    from sensor_msgs.msg import JointState
+    from wbc_msgs.msg import CartesianTrajectory, CartesianTrajectoryPoint, HierarchyState
+
+    truth: list = []
+    joints: list = []
+    odom: list = []
+    hier: list = []
+    commanded: list = []
+    graph.node.create_subscription(PoseStamped, "/tool_poses/right", truth.append, 100)
+    graph.node.create_subscription(JointState, "/joint_states", joints.append, 100)
+    graph.node.create_subscription(Odometry, "/odom", odom.append, 100)
+    graph.node.create_subscription(HierarchyState, "/hierarchy_state", hier.append, 100)
+    graph.node.create_subscription(PoseStamped, "/wbc/tcp_pose/right_tcp", commanded.append, 100)
+    pub = graph.node.create_publisher(CartesianTrajectory, "/cartesian_trajectory", 10)
+    start_controller(launch, graph)
+    lockstep_sim(launch, graph)
+    graph.spin_until(lambda: len(truth) > 60 and commanded and pub.get_subscription_count(), 60.0, "the loop")
+    q_start = dict(zip(joints[-1].name, joints[-1].position))
+    base_start = (odom[-1].pose.pose.position.x, odom[-1].pose.pose.position.y)
+    p0 = commanded[-1].pose
+    start = np.array([p0.position.x, p0.position.y, p0.position.z])
+    traj = CartesianTrajectory(task="right_tcp")
+    for sec, dx in ((0, 0.0), (2, 0.5), (4, 0.0)):
+        pt = CartesianTrajectoryPoint()
+        pt.time_from_start.sec = sec
+        pt.pose.position.x, pt.pose.position.y, pt.pose.position.z = start[0] + dx, start[1], start[2]
+        pt.pose.orientation = p0.orientation
+        traj.points.append(pt)
+    t0 = stamp_s(truth[-1].header.stamp)
+    pub.publish(traj)
+    graph.spin_until(lambda: stamp_s(truth[-1].header.stamp) > t0 + 5.0, 150.0, "5 s of sim time")
+
+    p_end = truth[-1].pose.position
+    tcp_err = math.dist((p_end.x, p_end.y, p_end.z), tuple(start))
+    xs = [m.pose.position.x for m in truth]
+    q_end = dict(zip(joints[-1].name, joints[-1].position))
+    dq = max(abs(q_end[n] - q_start[n]) for n in q_start if n.startswith(("torso_", "left_arm", "right_arm")))
+    base_end = (odom[-1].pose.pose.position.x, odom[-1].pose.pose.position.y)
+    moved = math.dist(base_end, base_start)
+    lower = [t for h in hier for t in h.tasks if t.level == 2]
+    print(f"forward-back: reached x +{max(xs) - start[0]:.3f} m, final TCP error {tcp_err * 1e3:.1f} mm, "
+          f"max joint change {dq:.3f} rad, base moved {moved * 1e3:.0f} mm in total")
+    assert max(xs) - start[0] > 0.4  # the TCP went forward (the base helps: the arm alone cannot reach)
+    assert tcp_err < 0.03  # and came back
+    assert dq > 0.02 or moved > 0.01  # in another configuration of the whole body (Fig. 6.6)
+    names = {t.name for t in hier[-1].tasks}
+    assert {"right_tcp", "self_collision_soft", "end_stops", "torso_impedance"} <= names
+    assert lower and all(t.projected_torque_ratio >= 0.0 for t in lower)
+    assert any(t.projected_torque_ratio < 0.99 for t in lower)  # the null-space projection bit
