@@ -232,7 +232,7 @@ class ControllerNode(Node):
         start = time.perf_counter()
         try:
             publish = (self._cycles + 1) % self.decimation == 0
-            out = self.ctl.compute(y, y_dot, t, self.dt, storages=publish)
+            out = self.ctl.compute(y, y_dot, t, self.dt, report=publish)
         except NonFiniteOutput as err:
             self._counts["non_finite"] += 1
             self._last_rejection = str(err)

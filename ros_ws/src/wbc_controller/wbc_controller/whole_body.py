@@ -275,15 +275,20 @@ class WholeBodyController:
 
     @staticmethod
     def _level(evals, name: str) -> HierarchyLevel:
-        """One hierarchy level from its tasks' evaluations (stacked rows, summed torques)."""
+        """One hierarchy level from its tasks' evaluations (stacked rows, summed torques); the task
+        library hands out validated read-only arrays, so no second validation (non-finite results
+        are caught at the end of the cycle)."""
         if len(evals) == 1:
             e = evals[0]
-            return HierarchyLevel(e.J, e.tau, None, e.activation, name)
+            return HierarchyLevel.trusted(e.J, e.tau, e.activation, name)
         acts = [e.activation for e in evals]
         a = None
         if any(x is not None for x in acts):
             a = np.concatenate([np.ones(e.dim) if x is None else x for e, x in zip(evals, acts)])
-        return HierarchyLevel(np.vstack([e.J for e in evals]), np.sum([e.tau for e in evals], axis=0), None, a, name)
+        tau = evals[0].tau.copy()
+        for e in evals[1:]:
+            tau += e.tau
+        return HierarchyLevel.trusted(np.vstack([e.J for e in evals]), tau, a, name)
 
     def _evaluate(self, active: _Active, state, dt: float, storages: bool = True):
         """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals).
@@ -334,11 +339,12 @@ class WholeBodyController:
         storages = [(st.kinetic, st.potential, st.rate) for st in out.storages]
         return np.array(out.tau), np.array(ratios), storages
 
-    def compute(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float, storages: bool = True) -> ControlOutput:
+    def compute(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float, report: bool = True) -> ControlOutput:
         """One control cycle at time ``t`` [s] with period ``dt`` [s]. Raises NonFiniteOutput.
 
-        ``storages=False`` skips the per-level storage functions (``levels`` is empty then): a node
-        that publishes them at a decimated rate computes them only when it publishes.
+        ``report=False`` skips what only a publisher needs -- per-level storages, task reports, TCP
+        poses and wrenches (empty then): a node that publishes them at a decimated rate computes
+        them only in the cycles it publishes.
         """
         state = self.last_state = self.robot.state(y, y_dot)
         if not self._targets_set:  # new hierarchy or recovery: springs start relaxed at the current state
@@ -353,7 +359,7 @@ class WholeBodyController:
             task = self.cartesian_tasks().get(name)
             if task is not None:
                 task.set_target(traj.pose(t))
-        tau_h, ratios, level_storages, evals = self._evaluate(self._active, state, dt, storages)
+        tau_h, ratios, level_storages, evals = self._evaluate(self._active, state, dt, report)
         progress = 1.0
         if self._blend is not None and self._previous is not None:
             progress = self._blend.value(t)
@@ -370,9 +376,11 @@ class WholeBodyController:
         twist = self._limit_base(np.array(out.base_velocity_command), y[2], dt)
         if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(twist))):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
-        if not storages:
-            level_storages = []
-        return self._report(state, ratios, level_storages, evals, tau, twist, out, progress, saturated, t)
+        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, t, rate=out.storage_rate)
+        torques = dict(zip(self.motor_joints, tau.tolist()))
+        if not report:
+            return ControlOutput(torques, twist, (), (), mobile, {}, {}, progress, saturated)
+        return self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
 
     def _limit_base(self, v_world: np.ndarray, yaw: float, dt: float) -> tuple[float, float, float]:
         c, s = math.cos(yaw), math.sin(yaw)
@@ -391,7 +399,7 @@ class WholeBodyController:
         self._last_cmd = self._last_cmd + dv
         return tuple(float(x) for x in self._last_cmd)
 
-    def _report(self, state, ratios, storages, evals, tau, twist, out, progress, saturated, t):
+    def _report(self, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t):
         tasks, tool_poses, tool_wrenches = [], {}, {}
         for i, (specs_objs, level_evals) in enumerate(zip(self._active.levels, evals)):
             for (spec, obj), e in zip(specs_objs, level_evals):
@@ -403,8 +411,6 @@ class WholeBodyController:
                     tool_wrenches[spec.name] = np.array(e.F)
         reports = [self._storage_report(self._active.spec.levels[i].name, T, V, t, rate)
                    for i, (T, V, rate) in enumerate(storages)]
-        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, t, rate=out.storage_rate)
-        torques = dict(zip(self.motor_joints, (float(v) for v in tau)))
         return ControlOutput(torques, twist, tuple(tasks), tuple(reports), mobile, tool_poses, tool_wrenches,
                              progress, saturated)
 

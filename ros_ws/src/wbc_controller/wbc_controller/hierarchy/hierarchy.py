@@ -155,6 +155,15 @@ class HierarchyLevel:
         return self.J.shape[0]
 
     @classmethod
+    def trusted(cls, J: np.ndarray, tau: np.ndarray, activation: np.ndarray | None = None, name: str = ""):
+        """A level from arrays the caller guarantees to be well-formed ((m, n), (n,), (m,) in [0, 1]),
+        without copies or checks -- for a per-cycle path whose inputs come from validated code."""
+        level = object.__new__(cls)
+        for key, value in (("J", J), ("tau", tau), ("K", None), ("activation", activation), ("name", name)):
+            object.__setattr__(level, key, value)
+        return level
+
+    @classmethod
     def stack(cls, levels: Sequence[HierarchyLevel], name: str = "") -> HierarchyLevel:
         """One level holding several equally prioritized tasks (Sec. 4.1: a level of m_i rows).
 
