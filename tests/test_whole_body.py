@@ -124,3 +124,21 @@ def test_multi_level_formulation_in_the_simulator_converges_with_its_storages():
     assert np.all(np.isfinite(S))
     with pytest.raises(HierarchySpecError, match="changes its rows at run time"):
         WholeBodyController(config, load_hierarchy(DEFAULT))  # self-collision above the last level
+
+
+def test_a_switch_before_the_first_cycle_starts_both_hierarchies_relaxed():
+    """Both the new and the blended-out hierarchy's springs start at the measured state: no lurch."""
+    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml",
+                              torque_limit={"torso_1": 300.0, "torso_2": 600.0, "torso_3": 400.0})
+    ctl = WholeBodyController(config, load_hierarchy(DEFAULT))
+    other = spec_from_mapping({"name": "one_tcp", "levels": [{"tasks": [
+        {"name": "right_tcp", "type": "cartesian_impedance", "frame": "right_tcp"}]}]})
+    ctl.set_hierarchy(other, 0.0, 0.5)  # before any cycle ran
+    y = ctl.robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "left_arm_4": 1.0, "right_arm_4": -1.0})
+    state = ctl.robot.state(y, np.zeros_like(y))
+    gravity = np.array(state.g[3:])
+    for k in range(5):
+        out = ctl.compute(y, np.zeros_like(y), 0.001 * k, 0.001)
+        tau = np.array(list(out.torques.values()))
+        assert np.max(np.abs(tau - gravity)) < 1.0, f"cycle {k}: springs were not relaxed"
+        assert max(abs(v) for v in out.base_twist) < 1e-6

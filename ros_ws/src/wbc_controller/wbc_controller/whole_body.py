@@ -148,6 +148,7 @@ class _Active:
     spec: HierarchySpecData
     hierarchy: TaskHierarchy
     levels: list[list[tuple[TaskSpecData, object]]]  # per level: (spec, task object)
+    relaxed: set[str] = field(default_factory=set)  # tasks whose spring targets were set from a measured state
 
 
 class WholeBodyController:
@@ -171,7 +172,6 @@ class WholeBodyController:
         self._previous: _Active | None = None
         self._blend: TimedTransition | None = None
         self._trajectories: dict[str, CartesianTrajectory] = {}
-        self._targets_set = False
         self._last_storage: dict[str, tuple[float, float]] = {}  # name -> (t, S) of the last report
         self._last_cmd = np.zeros(3)
 
@@ -247,7 +247,6 @@ class WholeBodyController:
         T = self.config.transition_time if transition_time is None or transition_time <= 0 else transition_time
         self._previous, self._active = self._active, new
         self._blend = TimedTransition(now, T, 0.0, 1.0)
-        self._targets_set = False  # targets of the new Cartesian tasks start at the current poses
         n_tasks = len(spec.task_names())
         return f"switching to {spec.name!r} ({len(spec.levels)} levels, {n_tasks} tasks) over {T:.3f} s"
 
@@ -347,14 +346,11 @@ class WholeBodyController:
         them only in the cycles it publishes.
         """
         state = self.last_state = self.robot.state(y, y_dot)
-        if not self._targets_set:  # new hierarchy or recovery: springs start relaxed at the current state
-            for lvl in self._active.levels:
-                for _, task in lvl:
-                    if isinstance(task, CartesianImpedance):
-                        task.set_target_from_state(state)
-                    elif isinstance(task, JointImpedance):
-                        task.set_target(np.asarray(y)[task.idx])
-            self._targets_set = True
+        # springs of tasks that have not run yet start relaxed at the current state -- also those of a
+        # hierarchy that is being blended out before it ever ran (a switch before the first cycle)
+        for active in (self._active, self._previous):
+            if active is not None:
+                self._relax_new_tasks(active, state, y)
         for name, traj in self._trajectories.items():
             task = self.cartesian_tasks().get(name)
             if task is not None:
@@ -381,6 +377,18 @@ class WholeBodyController:
         if not report:
             return ControlOutput(torques, twist, (), (), mobile, {}, {}, progress, saturated)
         return self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
+
+    @staticmethod
+    def _relax_new_tasks(active: _Active, state, y: np.ndarray) -> None:
+        for lvl in active.levels:
+            for spec, task in lvl:
+                if spec.name in active.relaxed:
+                    continue
+                if isinstance(task, CartesianImpedance):
+                    task.set_target_from_state(state)
+                elif isinstance(task, JointImpedance):
+                    task.set_target(np.asarray(y)[task.idx])
+                active.relaxed.add(spec.name)
 
     def _limit_base(self, v_world: np.ndarray, yaw: float, dt: float) -> tuple[float, float, float]:
         c, s = math.cos(yaw), math.sin(yaw)
@@ -430,5 +438,7 @@ class WholeBodyController:
         tau = np.clip(tau, -self.tau_max, self.tau_max)
         self.admittance.admittance.reset()
         self._last_cmd = np.zeros(3)
-        self._targets_set = False  # on recovery, targets restart at the then current poses
+        for active in (self._active, self._previous):  # on recovery, targets restart at the then current poses
+            if active is not None:
+                active.relaxed.clear()
         return dict(zip(self.motor_joints, (float(v) for v in tau)))
