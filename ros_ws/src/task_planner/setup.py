@@ -17,5 +17,5 @@ setup(
     maintainer_email="dev@wbc.invalid",
     description='Chapter 7 task parameterizations from YAML, execution and storage-function supervision, and the planner node.',
     license="Apache-2.0",
-    entry_points={"console_scripts": []},
+    entry_points={"console_scripts": ["planner_node = task_planner.planner_node:main"]},
 )

@@ -1,0 +1,153 @@
+"""Task files of Chapter 7 (config/tasks/*.yaml): Table 7.1 values, tool-frame handling, validation."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+from ros_graph import REPO_ROOT
+from task_planner import RobotInfo, TaskSpecError, load_task
+from task_planner.geometry import rpy_to_matrix
+
+TASKS = REPO_ROOT / "config" / "tasks"
+DATA = Path(__file__).parent / "data" / "planner"
+INF = math.inf
+
+
+@pytest.fixture(scope="module")
+def robot() -> RobotInfo:
+    return RobotInfo.from_yaml(REPO_ROOT / "config" / "robots" / "justin.yaml")
+
+
+def _task(spec, name):
+    return next(t for lvl in spec.levels for t in lvl.tasks if t.name == name)
+
+
+# Table 7.1 in tool axes (x, y, z): translational [N/m], rotational [Nm/rad], force limits [N]
+TABLE_7_1 = {
+    "mug": ("sponge", (400, 400, 800), (30, 30, 60), [(-20, 20)] * 3, ["left_arm", "right_arm", "torso"]),
+    "window": ("wiper", (100, 500, 1000), (500, 10, 10), [(-INF, 10), (-INF, INF), (-INF, INF)],
+               ["right_arm", "torso", "base"]),
+    "broom": ("broom", (1000, 500, 300), (200, 10, 500), [(-INF, INF), (-INF, INF), (-10, INF)],
+              ["left_arm", "right_arm", "torso", "base"]),
+}
+
+
+@pytest.mark.parametrize("name", sorted(TABLE_7_1))
+def test_table_7_1_values_reach_the_controller_in_grasp_axes(robot, name):
+    """Sent stiffness/limits = Table 7.1 permuted by the grasp->tool rotation: K_grasp = R K_tool R^T."""
+    tool, k_t, k_r, limits, actuators = TABLE_7_1[name]
+    task = load_task(TASKS / f"{name}.yaml", robot)
+    assert sorted(task.actuators) == sorted(actuators)
+    R = task.tools[tool].T_grasp_tool[:3, :3]
+    sent = _task(task.hierarchy, tool)
+    assert sent.frame == f"{task.tools[tool].hand}_grasp"
+    K_t = R @ np.diag(k_t) @ R.T  # tool stiffness expressed in grasp axes
+    K_r = R @ np.diag(k_r) @ R.T
+    np.testing.assert_allclose(np.diag(sent.stiffness[:3]), K_t, atol=1e-9)
+    np.testing.assert_allclose(np.diag(sent.stiffness[3:]), K_r, atol=1e-9)
+    # a tool-frame force f_tool within the limits maps to f_grasp = R f_tool within the sent limits
+    lo, hi = np.array(sent.force_min[:3]), np.array(sent.force_max[:3])
+    for i, (a, b) in enumerate(limits):
+        for f in (a, b):
+            if math.isinf(f):
+                continue
+            f_grasp = R @ np.eye(3)[i] * f
+            j = int(np.argmax(np.abs(f_grasp)))
+            assert f_grasp[j] == pytest.approx(hi[j] if f_grasp[j] > 0 else lo[j])
+
+
+def test_window_presses_along_grasp_z_with_10_N(robot):
+    sent = _task(load_task(TASKS / "window.yaml", robot).hierarchy, "wiper")
+    assert sent.stiffness == (1000.0, 500.0, 100.0, 10.0, 10.0, 500.0)
+    assert sent.force_max == (INF, INF, 10.0, INF, INF, INF)
+    assert sent.force_min == (-INF,) * 6
+
+
+def test_tool_transforms_match_the_simulator(robot):
+    """grasp_tcp of the YAML = justin_sim's transform_grasp_tcp (sponge, wiper); the broom's Table 7.1
+    frame is the sim's broom_tcp turned so that its z axis (pressing limit -10 N) = -x of broom_tcp."""
+    from justin_sim import SimConfig, Simulator
+
+    sim = Simulator(SimConfig(scene="scene"))
+    for name, tool in (("mug", "sponge"), ("window", "wiper")):
+        T = load_task(TASKS / f"{name}.yaml", robot).tools[tool].T_grasp_tool
+        np.testing.assert_allclose(T, sim.transform_grasp_tcp(tool), atol=1e-7)
+    T_sim = sim.transform_grasp_tcp("broom")
+    T = load_task(TASKS / "broom.yaml", robot).tools["broom"].T_grasp_tool
+    np.testing.assert_allclose(T[:3, 3], T_sim[:3, 3], atol=1e-9)
+    np.testing.assert_allclose(T[:3, 2], -T_sim[:3, 0], atol=1e-9)
+
+
+def test_surfaces_point_into_the_objects(robot):
+    """Surface x = normal into the surface: +world x for the pane, -world z for the floor and the mug."""
+    expected = {("window", "window_pane"): (1, 0, 0), ("broom", "floor_patch"): (0, 0, -1),
+                ("mug", "mug_opening"): (0, 0, -1)}
+    for (name, surface), normal in expected.items():
+        T = load_task(TASKS / f"{name}.yaml", robot).surfaces[surface].T_world_surface
+        np.testing.assert_allclose(T[:3, 0], normal, atol=1e-9)
+    np.testing.assert_allclose(rpy_to_matrix([math.pi / 2, math.pi / 2, 0])[:, 1], [1, 0, 0], atol=1e-12)
+
+
+# file -> (key path, words of the problem)
+BAD = {
+    "syntax": ("line 61, column 30", "not valid YAML"),
+    "not_mapping": ("<top level>", "must be a mapping"),
+    "unknown_key": ("speeed", "unknown key; valid keys"),
+    "unknown_nested_key": ("motion.wiper.depht", "unknown key; valid keys"),
+    "missing_field": ("supervision", "missing required field"),
+    "wrong_type": ("motion.wiper.speed", "must be a number, got 'fast'"),
+    "negative_stiffness": ("hierarchy.levels[0].tasks[0].stiffness[2]", "must be finite and > 0"),
+    "nonfinite_stiffness": ("hierarchy.levels[0].tasks[0].stiffness[0]", "inf must be finite"),
+    "empty_hierarchy": ("hierarchy.levels", "at least one level"),
+    "empty_level": ("hierarchy.levels[1]", "has no tasks"),
+    "unknown_task_type": ("hierarchy.levels[1].tasks[0].type", "unknown task type 'teleport'; valid types"),
+    "unknown_frame": ("hierarchy.levels[0].tasks[0].frame", "unknown frame 'mop'; valid"),
+    "unknown_joint": ("hierarchy.levels[3].tasks[0].joints[0]", "unknown joint 'torso_9'"),
+    "unknown_surface": ("motion.wiper.surface", "unknown surface 'door'; valid: ['window_pane']"),
+    "inconsistent_actuators": ("tools.wiper.hand", "'right_arm' is not in actuators"),
+    "unknown_actuator": ("actuators[1]", "unknown joint group 'legs'; valid"),
+    "stroke_outside_surface": ("motion.wiper.strokes[0]", "outside the surface"),
+    "tool_not_axis_aligned": ("tools.wiper.grasp_tcp.rpy", "must be aligned"),
+    "unknown_reaction": ("reactions.local_minimum.action", "'pray' is not valid; valid"),
+    "conflict_above_execution": ("supervision.conflict_levels.task_execution", "not below the execution level"),
+    "negative_depth": ("motion.wiper.depth", "must be >= 0"),
+    "unknown_execution_level": ("supervision.execution_level", "'cleaning' is not valid; valid"),
+}
+
+
+def test_every_bad_fixture_is_listed():
+    assert sorted(p.stem[4:] for p in DATA.glob("bad_*.yaml")) == sorted(BAD)
+    assert len(BAD) >= 10
+
+
+@pytest.mark.parametrize("kind", sorted(BAD))
+def test_bad_task_file_is_rejected_naming_file_key_path_and_problem(robot, kind):
+    path = DATA / f"bad_{kind}.yaml"
+    key_path, problem = BAD[kind]
+    with pytest.raises(TaskSpecError) as info:
+        load_task(path, robot)
+    err = info.value
+    assert err.file == str(path)
+    assert err.path == key_path
+    assert problem in err.problem
+    assert str(err) == f"{path}: {key_path}: {err.problem}"
+
+
+def test_missing_file_is_a_task_spec_error(robot, tmp_path):
+    with pytest.raises(TaskSpecError, match="cannot read"):
+        load_task(tmp_path / "nope.yaml", robot)
+
+
+def test_library_is_ros_free():
+    """Only planner_node imports rclpy (STYLE: core math never imports ROS)."""
+    import subprocess
+    import sys
+
+    code = ("import sys, task_planner, task_planner.trajectory, task_planner.supervisor, task_planner.executive; "
+            "bad = [m for m in sys.modules if m.split('.')[0] in ('rclpy', 'wbc_msgs', 'mujoco', 'justin_sim')]; "
+            "print(bad); sys.exit(1 if bad else 0)")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert out.returncode == 0, out.stdout + out.stderr
