@@ -89,11 +89,6 @@ def _stamp_s(stamp: Time) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def _to_time(t: float) -> Time:
-    sec, nanosec = divmod(round(t * 1e9), 1_000_000_000)
-    return Time(sec=sec, nanosec=nanosec)
-
-
 def spec_from_msg(msg):
     """wbc_msgs/HierarchySpec -> validated HierarchySpecData (HierarchySpecError otherwise)."""
     return spec_from_mapping({

@@ -10,7 +10,7 @@ choices. ROS-free.
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -224,6 +224,3 @@ def load_hierarchy(path: Path) -> HierarchySpecData:
     except HierarchySpecError as err:
         raise HierarchySpecError(f"{path}: {err.path}", err.problem) from None
 
-
-def numbers_or_default(values: Sequence[float], default):
-    return tuple(values) if values else default
