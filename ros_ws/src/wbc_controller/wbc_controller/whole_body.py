@@ -149,6 +149,10 @@ class _Active:
     hierarchy: TaskHierarchy
     levels: list[list[tuple[TaskSpecData, object]]]  # per level: (spec, task object)
     relaxed: set[str] = field(default_factory=set)  # tasks whose spring targets were set from a measured state
+    cartesian: dict[str, CartesianImpedance] = field(default_factory=dict)  # the Cartesian tasks by name
+
+    def __post_init__(self) -> None:
+        self.cartesian = {t.name: o for lvl in self.levels for t, o in lvl if isinstance(o, CartesianImpedance)}
 
 
 class WholeBodyController:
@@ -251,7 +255,7 @@ class WholeBodyController:
         return f"switching to {spec.name!r} ({len(spec.levels)} levels, {n_tasks} tasks) over {T:.3f} s"
 
     def cartesian_tasks(self) -> dict[str, CartesianImpedance]:
-        return {t.name: obj for lvl in self._active.levels for t, obj in lvl if isinstance(obj, CartesianImpedance)}
+        return self._active.cartesian
 
     def set_trajectory(self, task: str, trajectory: CartesianTrajectory) -> None:
         """Drive the target of Cartesian task ``task`` by ``trajectory`` (interpolated every cycle)."""
@@ -352,7 +356,7 @@ class WholeBodyController:
             if active is not None:
                 self._relax_new_tasks(active, state, y)
         for name, traj in self._trajectories.items():
-            task = self.cartesian_tasks().get(name)
+            task = self._active.cartesian.get(name)
             if task is not None:
                 task.set_target(traj.pose(t))
         tau_h, ratios, level_storages, evals = self._evaluate(self._active, state, dt, report)
