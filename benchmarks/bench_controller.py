@@ -39,7 +39,8 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
                                                formulation=formulation), load_hierarchy(ROOT / hierarchy))
     sim = Simulator(SimConfig(scene="empty"))
     parts: dict[str, list[float]] = {"robot state (M, C, g, kinematics)": [], "tasks + hierarchy": [],
-                                     "admittance + limits + report": [], "whole cycle": []}
+                                     "admittance + limits": [], "whole cycle": [],
+                                     "whole cycle with storages and reports (every 10th)": []}
     for k in range(cycles + 50):
         if k == 50:
             task = ctl.cartesian_tasks()["right_tcp"]
@@ -51,19 +52,23 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
         state = ctl.robot.state(y, y_dot)
         t1 = time.perf_counter()
         if formulation == "projector_stack":  # stateless: safe to evaluate twice (multi_level keeps J history)
-            ctl._evaluate(ctl._active, state, 0.001)
+            ctl._evaluate(ctl._active, state, 0.001, False)
         t2 = time.perf_counter()
-        out = ctl.compute(y, y_dot, s.time, 0.001)
+        report = k % 10 == 0  # as the node: storages, task reports, TCP poses only when it publishes
+        out = ctl.compute(y, y_dot, s.time, 0.001, report=report)
         t3 = time.perf_counter()
         sim.set_joint_torques(out.torques)
         sim.set_base_twist(out.base_twist)
         sim.step()
         if k >= 50:
             whole = (t3 - t2) * 1e6
+            if report:
+                parts["whole cycle with storages and reports (every 10th)"].append(whole)
+                continue
             parts["robot state (M, C, g, kinematics)"].append((t1 - t0) * 1e6)
             if formulation == "projector_stack":
                 parts["tasks + hierarchy"].append((t2 - t1) * 1e6)
-                parts["admittance + limits + report"].append(max(0.0, whole - (t2 - t0) * 1e6))
+                parts["admittance + limits"].append(max(0.0, whole - (t2 - t0) * 1e6))
             parts["whole cycle"].append(whole)
     return [(name, us) for name, us in parts.items() if us]
 
