@@ -125,13 +125,16 @@ class TestGraph:
 
     __test__ = False  # not a pytest test class
 
-    def __init__(self, name: str = "test_graph") -> None:
+    def __init__(self, name: str = "test_graph", signal_handlers: bool = True) -> None:
         import rclpy
         from rclpy.context import Context
         from rclpy.executors import SingleThreadedExecutor
+        from rclpy.signals import SignalHandlerOptions
 
         self.context = Context()
-        rclpy.init(context=self.context)
+        # without rclpy's handlers, Ctrl-C arrives as KeyboardInterrupt and the context stays usable
+        options = SignalHandlerOptions.ALL if signal_handlers else SignalHandlerOptions.NO
+        rclpy.init(context=self.context, signal_handler_options=options)
         self.node = rclpy.create_node(name, context=self.context)
         self.executor = SingleThreadedExecutor(context=self.context)
         self.executor.add_node(self.node)

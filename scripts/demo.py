@@ -1,0 +1,121 @@
+#!/usr/bin/env python3
+"""The demo: simulator, controller, planner and recorder as separate processes execute a Chapter 7
+task (default: wipe the window), then the recorded bag is analysed.
+
+    ./run.sh                      # wipe the window
+    ./run.sh --task mug           # or: broom
+    ./run.sh --report             # only the workspace report
+
+The simulator runs in lockstep with the controller (deterministic; slower than real time on a
+2-core machine). Progress is printed while the task runs; Ctrl-C cancels the goal and stops every
+process cleanly. The bag goes to bags/<date>_demo_<task>/, its plots to bags/<...>/plots/.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT / "tests"))
+
+from ros_graph import NodeProcess, TestGraph, entry_script  # noqa: E402
+
+TOOLS = {"window": "right:wiper", "mug": "right:sponge", "broom": "right:broom"}
+
+
+def start(name: str, script: Path, args: list[str], logs: Path, graph: TestGraph, node: str) -> NodeProcess:
+    print(f"  starting {name:<11} (log: {logs / (name + '.log')})", flush=True)
+    proc = NodeProcess(script, args, log_path=logs / f"{name}.log")
+    graph.wait_for_node(node, timeout=60.0, process=proc)
+    return proc
+
+
+def run_task(task: str, graph: TestGraph) -> tuple[bool, str]:
+    from rclpy.action import ActionClient
+    from wbc_msgs.action import ExecuteTask
+
+    client = ActionClient(graph.node, ExecuteTask, "/execute_task")
+    graph.spin_until(client.server_is_ready, 30.0, "the planner's /execute_task")
+    state = {"phase": "", "progress": 0.0}
+
+    def on_feedback(msg) -> None:
+        fb = msg.feedback
+        state["phase"], state["progress"] = fb.phase, fb.progress
+        levels = " ".join(f"{lv.name}={lv.storage:.3g}J" for lv in fb.storage_functions.levels[:3])
+        print(f"\r  {fb.phase:<10} {fb.progress * 100:5.1f} %  storages: {levels:<70}", end="", flush=True)
+
+    send = client.send_goal_async(ExecuteTask.Goal(task_name=task), feedback_callback=on_feedback)
+    graph.spin_until(send.done, 30.0, "the goal to be accepted")
+    handle = send.result()
+    if not handle.accepted:
+        return False, "the planner rejected the goal"
+    result = handle.get_result_async()
+    try:
+        graph.spin_until(result.done, 3600.0, "the task result")
+    except KeyboardInterrupt:
+        print("\n  Ctrl-C: canceling the task ...", flush=True)
+        cancel = handle.cancel_goal_async()
+        graph.spin_until(cancel.done, 10.0, "the cancel answer")
+        graph.spin_until(result.done, 30.0, "the canceled result")
+    print()
+    r = result.result().result
+    return bool(r.success), f"{r.reason} (task time {r.duration:.1f} s)"
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    parser.add_argument("--task", choices=sorted(TOOLS), default="window")
+    args = parser.parse_args()
+    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    stamp = time.strftime("%Y%m%d_%H%M%S")
+    logs = ROOT / "bags" / f"logs_{stamp}"
+    graph = TestGraph("demo", signal_handlers=False)
+    procs: list[NodeProcess] = []
+    recorder = None
+    success, reason = False, "not started"
+    print(f"demo: {args.task} (ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')})", flush=True)
+    try:
+        recorder = start("recorder", entry_script("wbc_controller", "recorder"),
+                         ["--ros-args", "-p", f"output_dir:={ROOT / 'bags'}", "-p", f"run:=demo_{args.task}"],
+                         logs, graph, "/recorder")
+        procs.append(start("controller", entry_script("wbc_controller", "controller_node"),
+                           ["--ros-args", "--params-file", str(ROOT / "config" / "controller.yaml"),
+                            "-p", "state_timeout:=0.5"], logs, graph, "/wbc_controller"))
+        procs.append(start("planner", entry_script("task_planner", "planner_node"),
+                           ["--ros-args", "--params-file", str(ROOT / "config" / "planner.yaml")],
+                           logs, graph, "/task_planner"))
+        procs.append(start("simulator", entry_script("justin_sim", "sim_node"),
+                           ["--ros-args", "--params-file", str(ROOT / "config" / "sim.yaml"), "-p", "mode:=lockstep",
+                            "-p", "lockstep_timeout:=2.0", "-p", "scene:=scene",
+                            "-p", f"attach_tools:=['{TOOLS[args.task]}']"], logs, graph, "/justin_sim"))
+        print(f"executing '{args.task}' ...", flush=True)
+        success, reason = run_task(args.task, graph)
+    except KeyboardInterrupt:
+        reason = "interrupted"
+    except (TimeoutError, RuntimeError) as err:
+        reason = str(err)
+    finally:
+        for proc in reversed(procs):
+            proc.stop()
+        bag_line = ""
+        if recorder is not None:
+            recorder.stop()  # SIGINT: the recorder closes its bag
+            bag_line = next((ln for ln in recorder.output().splitlines() if ln.startswith("bag: ")), "")
+        graph.close()
+    print(f"\nresult: {'SUCCESS' if success else 'FAILED'}: {reason}")
+    if bag_line:
+        bag = Path(bag_line[len("bag: "):].strip())
+        print(f"\nanalysis of {bag}:\n", flush=True)
+        subprocess.run([sys.executable, str(entry_script("wbc_controller", "analyze_bag")), str(bag),
+                        "--force-limit", "10", "--json", str(bag / "summary.json")], check=False)
+    print(f"\nlogs of the processes: {logs}")
+    return 0 if success else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
