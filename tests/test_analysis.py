@@ -160,3 +160,24 @@ def test_analysis_reindexes_a_cut_off_bag_and_rejects_a_non_bag(tmp_path):
     assert "reindexing" in out.stdout and "run duration" in out.stdout
     bad = subprocess.run([sys.executable, script, str(tmp_path)], capture_output=True, text=True, timeout=60)
     assert bad.returncode == 1 and "not a rosbag2 directory" in bad.stderr
+
+
+def test_a_hierarchy_switch_keeps_the_hierarchies_storages_apart(tmp_path):
+    from rclpy.serialization import serialize_message
+    from wbc_controller.analysis import read_run, summarize
+    from wbc_controller.recording import BagWriter
+    from wbc_msgs.msg import LevelStorage, StorageFunctions
+
+    w = BagWriter(tmp_path / "switch")
+    topic = w.add_topic("/storage_functions", "wbc_msgs/msg/StorageFunctions")
+    for k in range(20):
+        name = "first" if k < 10 else "second"
+        msg = StorageFunctions(hierarchy=name, levels=[LevelStorage(name="task", storage=1.0 / (k % 10 + 1))])
+        msg.header.stamp.sec = k
+        w.write(topic, serialize_message(msg), T0_NS + k * 1_000_000_000)
+    w.close()
+    run = read_run(tmp_path / "switch")
+    assert sorted(run.storage) == ["first/task", "second/task"]
+    assert [len(t) for t, _ in run.storage.values()] == [10, 10]
+    summary = {s.level: s for s in summarize(run).storage}
+    assert summary["second/task"].monotonic and summary["second/task"].monotonic_after == 0.0

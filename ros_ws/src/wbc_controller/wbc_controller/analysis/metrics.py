@@ -101,10 +101,11 @@ def summarize(
     duration = float(max(ends)) if ends else 0.0
 
     storage = []
-    higher_converged = 0.0
+    higher_converged: dict[str, float] = {}  # per hierarchy: when all its levels so far had converged
     for name, (t, s) in run.storage.items():
         conv = convergence_time(t, s, fraction)
-        since = 0.0 if name == "mobile_base" else higher_converged
+        hierarchy = name.rsplit("/", 1)[0] if "/" in name else ""
+        since = 0.0 if name == "mobile_base" else higher_converged.get(hierarchy, 0.0)
         if np.isfinite(since):
             after = s[t >= since]
             rise = float(np.max(after - np.minimum.accumulate(after))) if len(after) else 0.0
@@ -112,7 +113,8 @@ def summarize(
         else:
             storage.append(StorageSummary(name, float(s[0]), float(s[-1]), conv, None, None, None))
         if name != "mobile_base":
-            higher_converged = max(higher_converged, conv if conv is not None else float("inf"))
+            higher_converged[hierarchy] = max(higher_converged.get(hierarchy, 0.0),
+                                              conv if conv is not None else float("inf"))
 
     task_errors = {}
     for name, (_t, e) in run.task_error.items():
@@ -181,7 +183,7 @@ def format_summary(s: RunSummary) -> str:
     """The summary as a plain-text table."""
     lines = [f"run duration: {s.duration:.3f} s"]
     if s.storage:
-        lines.append(f"\n{'storage function':<22} {'initial [J]':>12} {'final [J]':>12} {'converged at [s]':>17} "
+        lines.append(f"\n{'storage function':<44} {'initial [J]':>12} {'final [J]':>12} {'converged at [s]':>17} "
                      f"{'non-increasing after [s]':>25}")
         for st in s.storage:
             conv = f"{st.converged_at:.3f}" if st.converged_at is not None else "not converged"
@@ -190,7 +192,7 @@ def format_summary(s: RunSummary) -> str:
             else:
                 verdict = "yes" if st.monotonic else f"NO (+{st.max_increase:.2e} J)"
                 mono = f"{st.monotonic_after:>10.3f}: {verdict}"
-            lines.append(f"{st.level:<22} {st.initial:>12.4g} {st.final:>12.4g} {conv:>17} {mono}")
+            lines.append(f"{st.level:<44} {st.initial:>12.4g} {st.final:>12.4g} {conv:>17} {mono}")
     for name, e in s.task_errors.items():
         lines.append(f"task error {name}: mean {e['mean']:.4g}, rms {e['rms']:.4g}, max {e['max']:.4g}, "
                      f"final {e['final']:.4g}")

@@ -109,11 +109,18 @@ def read_run(bag: Path) -> RunSeries:
 
 
 def _storage(run: RunSeries, rows, t0: float) -> None:
+    """Per-level storage series; when the run switched hierarchies, levels are named
+    ``<hierarchy>/<level>`` (their storages are not comparable across hierarchies)."""
+    several = len({msg.hierarchy for _, _, msg in rows}) > 1
     series: dict[str, list[tuple[float, float, float]]] = {}
     for t, _log, msg in rows:
-        for level in [*msg.levels, msg.mobile_base]:
+        for level in msg.levels:
             if level.name:
-                series.setdefault(level.name, []).append((t - t0, level.storage, level.storage_rate))
+                key = f"{msg.hierarchy}/{level.name}" if several else level.name
+                series.setdefault(key, []).append((t - t0, level.storage, level.storage_rate))
+        if msg.mobile_base.name:
+            b = msg.mobile_base
+            series.setdefault(b.name, []).append((t - t0, b.storage, b.storage_rate))
     for name, values in series.items():
         arr = np.array(values)
         run.storage[name] = (arr[:, 0], arr[:, 1])
