@@ -18,6 +18,7 @@ wbc_controller:
     max_base_speed: [0.6, 0.8]                 # [m/s, rad/s]
     max_base_accel: [1.0, 2.0]                 # [m/s^2, rad/s^2]
     transition_time: 0.5                       # [s]
+    base_force_threshold: [15.0, 12.0]         # base moves only above this force [N, N m] (Sec. 6.2 #3)
     formulation: projector_stack               # projector_stack (Ch. 4) | multi_level (Sec. 5.2)
     control_period: 0.001                      # [s]
     state_timeout: 0.05                        # watchdog [s wall]

@@ -142,3 +142,26 @@ def test_a_switch_before_the_first_cycle_starts_both_hierarchies_relaxed():
         tau = np.array(list(out.torques.values()))
         assert np.max(np.abs(tau - gravity)) < 1.0, f"cycle {k}: springs were not relaxed"
         assert max(abs(v) for v in out.base_twist) < 1e-6
+
+
+def test_a_task_force_held_at_its_limit_does_not_drive_the_base_through_the_dead_band():
+    """The window case: the Cartesian force saturates at +10 N against a surface; with the base dead
+    band (15 N) the admittance gets nothing, without it the base would creep into the surface."""
+    spec = spec_from_mapping({"name": "press", "levels": [{"tasks": [
+        {"name": "right_tcp", "type": "cartesian_impedance", "frame": "right_tcp",
+         "force_min": [-10, -10, -10, -5, -5, -5], "force_max": [10, 10, 10, 5, 5, 5]}]}]})
+    twists = {}
+    for threshold in (0.0, 15.0):
+        config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml",
+                                  base_force_threshold=(threshold, 0.8 * threshold), max_base_accel=(100.0, 100.0))
+        ctl = WholeBodyController(config, spec)
+        y = ctl.robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "right_arm_4": -1.0})
+        ctl.compute(y, np.zeros_like(y), 0.0, 0.001)
+        task = ctl.cartesian_tasks()["right_tcp"]
+        task.set_target(pin.SE3(task.target.rotation, task.target.translation + np.array([0.3, 0.0, 0.0])))
+        for k in range(1, 200):  # the TCP is blocked (a surface): the state does not change
+            out = ctl.compute(y, np.zeros_like(y), 0.001 * k, 0.001)
+        twists[threshold] = out.base_twist
+    print(f"base twist after 0.2 s pressing: no dead band {twists[0.0]}, 15 N dead band {twists[15.0]}")
+    assert math.hypot(*twists[0.0][:2]) > 1e-3  # the saturated force keeps pushing the base
+    assert max(abs(v) for v in twists[15.0]) == 0.0

@@ -66,6 +66,7 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     "max_base_speed": ([0.6, 0.8], "base command limits [m/s, rad/s]"),
     "max_base_accel": ([1.0, 2.0], "base command acceleration limits [m/s^2, rad/s^2]"),
     "transition_time": (0.5, "hierarchy switch duration when a request gives none [s]"),
+    "base_force_threshold": ([0.0, 0.0], "dead band on the base force before the admittance [N, N m]"),
     "formulation": ("projector_stack", "projector_stack (Ch. 4) or multi_level (Sec. 5.2, storages (5.64))"),
     "control_period": (0.001, "cycle period used by the admittance and the rates [s]"),
     "state_timeout": (0.05, "watchdog: wall time without a new state before holding [s]"),
@@ -145,6 +146,7 @@ class ControllerNode(Node):
             max_base_speed=tuple(p["max_base_speed"]),
             max_base_accel=tuple(p["max_base_accel"]),
             transition_time=float(p["transition_time"]),
+            base_force_threshold=tuple(float(v) for v in p["base_force_threshold"]),
             formulation=str(p["formulation"]),
         )
         self.ctl = WholeBodyController(config, load_hierarchy(_resolve(p["hierarchy_file"])))

@@ -76,6 +76,10 @@ class ControllerConfig:
         max_base_speed: (linear [m/s], angular [rad/s]) limits of the base command.
         max_base_accel: (linear [m/s^2], angular [rad/s^2]) limits of the base command.
         transition_time: hierarchy switch duration when a request gives none [s].
+        base_force_threshold: (translational [N], yaw [N m]) dead band on the base part of the
+            whole-body torque before the admittance: the base moves only when the force exceeds it
+            (Sec. 6.2, experiment #3). Without it, a task force held at its limit in contact (the
+            window wiper's +10 N) drives the admittance for ever and the base creeps into the surface.
         formulation: ``projector_stack`` (Ch. 4 projectors, :data:`NODE_PROJECTORS`) or
             ``multi_level`` (the provably stable controller of Sec. 5.2, (5.58)-(5.60)).
     """
@@ -90,6 +94,7 @@ class ControllerConfig:
     max_base_speed: tuple[float, float] = (0.6, 0.8)
     max_base_accel: tuple[float, float] = (1.0, 2.0)
     transition_time: float = 0.5
+    base_force_threshold: tuple[float, float] = (0.0, 0.0)
     formulation: str = "projector_stack"
 
     def __post_init__(self) -> None:
@@ -99,6 +104,10 @@ class ControllerConfig:
             vals = getattr(self, key)
             if not all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in vals):
                 raise ConfigError(key, f"all values must be finite and > 0, got {vals}")
+        if len(self.base_force_threshold) != 2 or not all(
+            isinstance(v, (int, float)) and math.isfinite(v) and v >= 0 for v in self.base_force_threshold
+        ):
+            raise ConfigError("base_force_threshold", f"(translational [N], yaw [N m]) >= 0, got {self.base_force_threshold}")
         for key in ("joint_damping", "default_torque_limit", "transition_time"):
             v = getattr(self, key)
             if not (isinstance(v, (int, float)) and math.isfinite(v) and v >= 0):
@@ -369,6 +378,7 @@ class WholeBodyController:
                 old = self._evaluate(self._previous, state, dt)[0]
                 tau_h = (1.0 - progress) * old + progress * tau_h
         V_total = float(sum(V for _, V, _ in level_storages))
+        tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
         out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
         tau = np.array(out.tau_q)
         saturated = int(np.count_nonzero(np.abs(tau) > self.tau_max))
@@ -393,6 +403,16 @@ class WholeBodyController:
                 elif isinstance(task, JointImpedance):
                     task.set_target(np.asarray(y)[task.idx])
                 active.relaxed.add(spec.name)
+
+    def _dead_band(self, tau_r: np.ndarray) -> np.ndarray:
+        """Continuous dead band on the base force (x, y in the world, yaw): |f| <= threshold gives 0,
+        above it the excess, in the same direction (a passive, sector-bounded map)."""
+        f_th, m_th = self.config.base_force_threshold
+        out = np.array(tau_r, dtype=float)
+        f = math.hypot(out[0], out[1])
+        out[:2] = 0.0 if f <= f_th else out[:2] * (1.0 - f_th / f)
+        out[2] = math.copysign(max(abs(out[2]) - m_th, 0.0), out[2])
+        return out
 
     def _limit_base(self, v_world: np.ndarray, yaw: float, dt: float) -> tuple[float, float, float]:
         c, s = math.cos(yaw), math.sin(yaw)
