@@ -53,7 +53,9 @@ def random_state(model: pin.Model, frame_ids: list[int], rng: np.random.Generato
     lo = np.where(np.isfinite(model.lowerPositionLimit), model.lowerPositionLimit, -np.pi)
     hi = np.where(np.isfinite(model.upperPositionLimit), model.upperPositionLimit, np.pi)
     lo, hi = np.maximum(lo, -3.0), np.minimum(hi, 3.0)
-    q = pin.randomConfiguration(model, lo, hi) if model.nq == model.nv else pin.randomConfiguration(model)
+    # from the caller's seeded generator: pin.randomConfiguration draws from Pinocchio's global
+    # C++ generator, which made every configuration depend on the tests that ran before
+    q = rng.uniform(lo, hi) if model.nq == model.nv else pin.randomConfiguration(model)
     M = pin.crba(model, data, q)
     M = np.triu(M) + np.triu(M, 1).T
     pin.computeJointJacobians(model, data, q)
