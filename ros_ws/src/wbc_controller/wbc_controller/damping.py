@@ -19,6 +19,7 @@ import eigenpy
 import numpy as np
 
 from .model.errors import ConfigError
+from .readonly_arrays import identity
 
 
 def check_damping_ratio(xi: float, key: str = "damping_ratio") -> float:
@@ -57,18 +58,6 @@ def damping_matrix(Lambda: np.ndarray, K: np.ndarray, xi: float | np.ndarray) ->
     return (B * (2.0 * np.asarray(xi) * w)) @ B.T
 
 
-_EYE: dict[int, np.ndarray] = {}
-
-
-def _eye(m: int) -> np.ndarray:
-    e = _EYE.get(m)
-    if e is None:
-        e = np.eye(m)
-        e.setflags(write=False)
-        _EYE[m] = e
-    return e
-
-
 def damping_matrix_from_mobility(A: np.ndarray, K: np.ndarray, xi: float | np.ndarray) -> np.ndarray:
     """D(Lambda, K, xi) of (3.23) given the *mobility* A = Lambda^-1 = J M^-1 J^T.
 
@@ -82,7 +71,7 @@ def damping_matrix_from_mobility(A: np.ndarray, K: np.ndarray, xi: float | np.nd
     if m == 1:
         a = float(A[0, 0])
         return np.array([[2.0 * float(np.mean(xi)) * np.sqrt(max(K[0, 0], 0.0) / a)]]) if a > 0.0 else np.zeros((1, 1))
-    eye = _eye(m)
+    eye = identity(m)
     eps = 1e-9 * max(A.trace() / m, 1e-12)
     Lam = eigenpy.LLT(A + eps * eye).solve(eye)
     es = eigenpy.GeneralizedSelfAdjointEigenSolver(K, Lam)

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from ..readonly_arrays import identity, ones
 from .activation import CubicTransition
 from .errors import (
     LevelSpecError,
@@ -44,35 +45,12 @@ except ImportError:  # pragma: no cover
 
 
 _SUCCESS = None if _eigenpy is None else _eigenpy.ComputationInfo.Success
-_IDENTITIES: dict[int, np.ndarray] = {}
-
-
-def _identity(n: int) -> np.ndarray:
-    """A cached read-only identity (n, n)."""
-    eye = _IDENTITIES.get(n)
-    if eye is None:
-        eye = _IDENTITIES[n] = np.eye(n)
-        eye.setflags(write=False)
-    return eye
-
-
-_ONES: dict[int, np.ndarray] = {}
-
-
-def _ones(m: int) -> np.ndarray:
-    one = _ONES.get(m)
-    if one is None:
-        one = _ONES[m] = np.ones(m)
-        one.setflags(write=False)
-    return one
-
-
 def _cholesky_and_inverse(W: np.ndarray, name: str) -> tuple[np.ndarray, np.ndarray]:
     """Lower Cholesky factor L (W = L L^T) and W^-1 of a symmetric positive definite W."""
     if _eigenpy is not None:
         llt = _eigenpy.LLT(W)
         if llt.info() == _SUCCESS:
-            return llt.matrixL(), llt.solve(_identity(W.shape[0]))
+            return llt.matrixL(), llt.solve(identity(W.shape[0]))
         raise NotPositiveDefinite(f"{name} is not positive definite")
     try:
         L = np.linalg.cholesky(W)
@@ -363,8 +341,8 @@ class TaskHierarchy:
             if a_user is None or a_user.size == 0 or a_user.min() == 1.0:  # a level may have 0 active rows
                 Lf, a, Rg = self._level_block(Jh, row_norms)
                 TL = Lf if T is None else T @ Lf
-                T = (_identity(n) if T is None else T) - (TL if a is None else TL * a) @ Rg
-                activations.append(_ones(lv.dim) if a is None else a)
+                T = (identity(n) if T is None else T) - (TL if a is None else TL * a) @ Rg
+                activations.append(ones(lv.dim) if a is None else a)
             else:
                 T_loc, a = self._level_rows(Jh, row_norms, a_user)
                 T = T_loc if T is None else T @ T_loc

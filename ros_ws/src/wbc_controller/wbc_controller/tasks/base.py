@@ -156,17 +156,6 @@ def diag_pair_readonly(a, b) -> tuple[np.ndarray, np.ndarray]:
     return KD[0], KD[1]
 
 
-_ONES: dict[int, np.ndarray] = {}
-
-
-def ones_readonly(m: int) -> np.ndarray:
-    """Shared read-only (m,) array of ones (activation of tasks reporting only active rows)."""
-    a = _ONES.get(m)
-    if a is None:
-        a = np.ones(m)
-        a.setflags(write=False)
-        _ONES[m] = a
-    return a
 
 
 def row_mobility(J: np.ndarray, M_inv: np.ndarray) -> np.ndarray:

@@ -24,7 +24,8 @@ import numpy as np
 from ..damping import check_damping_ratio
 from ..model.robot_model import RobotModel
 from ..model.state import LEVI_CIVITA, RobotState
-from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation, ones_readonly
+from ..readonly_arrays import ones as ones_readonly
+from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation
 
 # (9, 3): (p (x) e).reshape(9) @ _CROSS = p x e
 _CROSS = LEVI_CIVITA.transpose(1, 2, 0).reshape(9, 3).copy()

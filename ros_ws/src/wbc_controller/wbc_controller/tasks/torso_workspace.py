@@ -33,7 +33,8 @@ from ..damping import check_damping_ratio
 from ..model.errors import ConfigError
 from ..model.robot_model import RobotModel
 from ..model.state import RobotState
-from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation, ones_readonly
+from ..readonly_arrays import ones as ones_readonly
+from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation
 
 DEG = math.pi / 180.0
 
