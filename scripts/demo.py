@@ -4,17 +4,20 @@ task (default: wipe the window), then the recorded bag is analysed.
 
     ./run.sh                      # wipe the window
     ./run.sh --task mug           # or: broom
+    ./run.sh --render             # also render the robot offscreen: PNG frames + animated GIF
     ./run.sh --report             # only the workspace report
 
 The simulator runs in lockstep with the controller (deterministic; slower than real time on a
 2-core machine). Progress is printed while the task runs; Ctrl-C cancels the goal and stops every
-process cleanly. The bag goes to bags/<date>_demo_<task>/, its plots to bags/<...>/plots/.
+process cleanly. The bag goes to bags/<date>_demo_<task>/, its plots to bags/<...>/plots/, and with
+--render the simulator's frames (MuJoCo offscreen, EGL; no display needed) to bags/<...>/frames/.
 """
 
 from __future__ import annotations
 
 import argparse
 import os
+import shutil
 import subprocess
 import sys
 import time
@@ -25,7 +28,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from ros_graph import NodeProcess, TestGraph, entry_script  # noqa: E402
 
-TOOLS = {"window": "right:wiper", "mug": "right:sponge", "broom": "right:broom"}
+TOOLS = {"window": ["right:wiper"], "mug": ["right:sponge"], "broom": ["right:broom"]}  # held from the start
 
 
 def start(name: str, script: Path, args: list[str], logs: Path, graph: TestGraph, node: str) -> NodeProcess:
@@ -70,6 +73,9 @@ def run_task(task: str, graph: TestGraph) -> tuple[bool, str]:
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     parser.add_argument("--task", choices=sorted(TOOLS), default="window")
+    parser.add_argument("--render", action="store_true",
+                        help="render the simulation offscreen to PNG frames and an animated GIF")
+    parser.add_argument("--render-fps", type=float, default=10.0, help="frames per second of sim time")
     args = parser.parse_args()
     os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
     stamp = time.strftime("%Y%m%d_%H%M%S")
@@ -78,6 +84,8 @@ def main() -> int:
     procs: list[NodeProcess] = []
     recorder = None
     success, reason = False, "not started"
+    frames = logs / "frames"
+    render_args = ["-p", f"render.output_dir:={frames}", "-p", f"render.fps:={float(args.render_fps)}"] if args.render else []
     print(f"demo: {args.task} (ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')})", flush=True)
     try:
         recorder = start("recorder", entry_script("wbc_controller", "recorder"),
@@ -92,7 +100,7 @@ def main() -> int:
         procs.append(start("simulator", entry_script("justin_sim", "sim_node"),
                            ["--ros-args", "--params-file", str(ROOT / "config" / "sim.yaml"), "-p", "mode:=lockstep",
                             "-p", "lockstep_timeout:=2.0", "-p", "scene:=scene",
-                            "-p", f"attach_tools:=['{TOOLS[args.task]}']"], logs, graph, "/justin_sim"))
+                            "-p", f"attach_tools:={TOOLS[args.task]}", *render_args], logs, graph, "/justin_sim"))
         print(f"executing '{args.task}' ...", flush=True)
         success, reason = run_task(args.task, graph)
     except KeyboardInterrupt:
@@ -101,7 +109,7 @@ def main() -> int:
         reason = str(err)
     finally:
         for proc in reversed(procs):
-            proc.stop()
+            proc.stop(timeout=120.0 if args.render else 5.0)  # the simulator finishes its frames and GIF
         bag_line = ""
         if recorder is not None:
             recorder.stop()  # SIGINT: the recorder closes its bag
@@ -113,6 +121,11 @@ def main() -> int:
         print(f"\nanalysis of {bag}:\n", flush=True)
         subprocess.run([sys.executable, str(entry_script("wbc_controller", "analyze_bag")), str(bag),
                         "--force-limit", "10", "--json", str(bag / "summary.json")], check=False)
+        if frames.is_dir():
+            frames = Path(shutil.move(frames, bag / "frames"))
+    if args.render:
+        gif = frames / "animation.gif"
+        print(f"\nrendered frames: {frames}" + (f" (animation: {gif})" if gif.is_file() else " (no animation written; see simulator.log)"))
     print(f"\nlogs of the processes: {logs}")
     return 0 if success else 1
 

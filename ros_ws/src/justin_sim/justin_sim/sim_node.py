@@ -17,6 +17,9 @@ and waits (at most ``lockstep_timeout`` of wall time) for the effort command sta
 state's time before it steps, so a controller node in the loop makes runs deterministic. Until the
 first command arrives, the waiting state is published again every 0.1 s (DDS discovery may not be
 complete when the first one goes out).
+
+With ``render.output_dir`` set, the scene is rendered offscreen to PNG frames and an animated GIF
+(see :mod:`justin_sim.render`; parameters ``render.*``).
 """
 
 from __future__ import annotations
@@ -24,6 +27,7 @@ from __future__ import annotations
 import array
 import time
 from dataclasses import fields
+from pathlib import Path
 
 import numpy as np
 import rclpy
@@ -40,6 +44,7 @@ from sensor_msgs.msg import JointState
 
 from .config import SimConfig
 from .errors import SimError
+from .render import FrameRecorder, RenderConfig
 from .simulator import HAND_SIDES, HEAD_JOINT_NAMES, LEG_JOINT_NAMES, Simulator
 from .steering import WHEEL_NAMES
 
@@ -74,10 +79,10 @@ def _doubles(values: np.ndarray) -> array.array:
     return array.array("d", np.ascontiguousarray(values, dtype=float).tobytes())
 
 
-def _sim_config_docs() -> dict[str, str]:
-    """Field descriptions from SimConfig's 'Attributes:' docstring section."""
+def _field_docs(cls: type) -> dict[str, str]:
+    """Field descriptions from a dataclass's 'Attributes:' docstring section."""
     docs: dict[str, str] = {}
-    for line in (SimConfig.__doc__ or "").splitlines():
+    for line in (cls.__doc__ or "").splitlines():
         name, sep, text = line.strip().partition(": ")
         if sep and name.isidentifier():
             docs[name] = text
@@ -89,12 +94,17 @@ class SimNode(Node):
 
     def __init__(self) -> None:
         super().__init__("justin_sim")
-        docs = _sim_config_docs()
+        docs = _field_docs(SimConfig)
         defaults = SimConfig()
         for f in fields(SimConfig):
             self.declare_parameter(
                 f.name, getattr(defaults, f.name), ParameterDescriptor(description=docs.get(f.name, ""))
             )
+        render_docs, render_defaults = _field_docs(RenderConfig), RenderConfig(Path())
+        for f in fields(RenderConfig):
+            default = "" if f.name == "output_dir" else getattr(render_defaults, f.name)
+            text = render_docs.get(f.name, "") + ("; empty: no rendering" if f.name == "output_dir" else "")
+            self.declare_parameter(f"render.{f.name}", default, ParameterDescriptor(description=text, read_only=True))
         for name, (default, text) in NODE_PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(description=text, read_only=True))
         self.config = SimConfig.from_mapping(
@@ -120,6 +130,12 @@ class SimNode(Node):
             if item:
                 side, _, tool = item.partition(":")
                 self.sim.attach_tool(tool, side)
+
+        self.frames: FrameRecorder | None = None
+        render = {f.name: self.get_parameter(f"render.{f.name}").value for f in fields(RenderConfig)}
+        if render["output_dir"]:
+            render["output_dir"] = Path(render["output_dir"])
+            self.frames = FrameRecorder(self.sim.model, RenderConfig(**render))
 
         self._rejected: dict[str, int] = {}
         self._last_rejection = ""
@@ -287,6 +303,17 @@ class SimNode(Node):
         self.pub_diag.publish(diag)
 
     # ------------------------------------------------------------------ loops
+    def step(self) -> None:
+        self.sim.step()
+        if self.frames is not None:  # lockstep waits for the renderer (all frames), realtime skips
+            self.frames.capture(self.sim.data, wait=self.mode == "lockstep")
+
+    def close(self) -> None:
+        """Finish the offscreen frames (if rendering) and report where they are."""
+        if self.frames is not None:
+            print(f"justin_sim: rendered {self.frames.close()}", flush=True)
+            self.frames = None
+
     def run(self, executor: SingleThreadedExecutor) -> None:
         if self.mode == "lockstep":
             self._run_lockstep(executor)
@@ -312,7 +339,7 @@ class SimNode(Node):
                     self.publish_state()  # the same state again, for a controller that joined late
                     republish = now + LOCKSTEP_REPUBLISH_PERIOD
                 executor.spin_once(timeout_sec=min(deadline - now, 0.02))
-            self.sim.step()
+            self.step()
 
     def _run_realtime(self, executor: SingleThreadedExecutor) -> None:
         paced = self.real_time_factor > 0.0
@@ -321,7 +348,7 @@ class SimNode(Node):
         k = 0
         while rclpy.ok(context=self.context):
             executor.spin_once(timeout_sec=0.0)
-            self.sim.step()
+            self.step()
             k += 1
             if k % self.publish_every == 0:
                 self.publish_state()
@@ -353,6 +380,7 @@ def main(args: list[str] | None = None) -> None:
         raise SystemExit(2) from None
     finally:
         if node is not None:
+            node.close()
             node.destroy_node()
         rclpy.try_shutdown()
 
