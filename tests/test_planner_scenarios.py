@@ -114,3 +114,23 @@ def test_blocked_approach_is_a_local_minimum_answered_by_a_retry_then_abort(laun
     print(f"approach {duration:.2f} s from {t_phase:.2f} s, local minimum at {t_detect:.2f} s")
     assert t_detect - (t_phase + duration) < 0.8 + 0.2 + 0.05
 
+
+
+def test_mug_cleaning_completes_with_the_sponge_inside_the_cup(launch, graph):
+    """Table 7.1 mug (both arms, torso; +-20 N): the sponge goes 6 cm below the rim of the hollow mug on
+    the table and circles there around the cup's axis (r = 1.5 cm, 3 turns)."""
+    sc = Scenario(launch, graph, tool="sponge")
+    rim = np.array([0.45, -0.95, 0.8305])  # the sim's mug_rim site, resting mug
+    result = sc.run(task_name="mug")
+    print(f"mug: success={result.success} reason={result.reason!r} duration={result.duration:.1f} s")
+    assert result.success, result.reason
+    t0, t1 = sc.phase_window("execute")
+    p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in sc.poses
+                  if t0 + 0.5 < stamp_s(m.header.stamp) < t1])
+    depth = rim[2] - p[:, 2]
+    radial = np.linalg.norm(p[:, :2] - rim[:2], axis=1)
+    print(f"execute: sponge tip depth below the rim {depth.min() * 100:.1f}..{depth.max() * 100:.1f} cm, "
+          f"distance from the axis {radial.min() * 100:.1f}..{radial.max() * 100:.1f} cm over {len(p)} samples")
+    assert len(p) > 100
+    assert depth.min() > 0.05  # inside the cup the whole time (commanded 6 cm)
+    assert radial.max() < 0.025  # around the axis (commanded 1.5 cm; the inner wall is at 4.5 cm)

@@ -101,11 +101,11 @@ def test_approach_turns_to_the_stroke_orientation(window):
 def test_mug_circles_inside_the_mug(robot):
     mug = load_task(TASKS / "mug.yaml", robot)
     ex = plan_phase(mug, "execute", {}).trajectories["sponge"]
-    rim = np.array([0.45, -0.95, 0.825])
+    rim = np.array([0.45, -0.95, 0.8305])  # the sim's mug_rim site with the mug resting on the table
     r = np.linalg.norm(ex.tool_positions[:, :2] - rim[:2], axis=1)
     np.testing.assert_allclose(ex.tool_positions[:, 2], rim[2] - 0.06, atol=1e-12)
-    assert r.max() == pytest.approx(0.025, abs=1e-9)
-    assert r.min() > 0.025 * math.cos(math.pi / 48) - 1e-9  # chords of a 48-gon
+    assert r.max() == pytest.approx(0.015, abs=1e-9)
+    assert r.min() > 0.015 * math.cos(math.pi / 48) - 1e-9  # chords of a 48-gon
     angle = np.unwrap(np.arctan2(ex.tool_positions[:, 1] - rim[1], ex.tool_positions[:, 0] - rim[0]))
     assert abs(angle[-1] - angle[0]) / (2 * math.pi) == pytest.approx(3.0, abs=1e-6)  # 3 turns
 

@@ -92,3 +92,23 @@ def test_contact_wrench_of_the_floor_on_the_broom(sim):
     # the left hand touches nothing
     assert sim.tool_wrench("left").contacts == 0
     np.testing.assert_array_equal(sim.tool_wrench("left").force, 0.0)
+
+
+def test_the_mug_is_a_hollow_cup_the_sponge_fits_in(sim):
+    """A ray down the mug's axis meets the inside of the bottom 10 cm below the rim (not a solid top);
+    rays 4 cm off the axis (the sponge pad's reach: circle radius 1.5 cm + half-diagonal 2.5 cm) do too."""
+    import mujoco
+
+    rim = sim.site_pose("mug_rim").position
+    geom = np.array([-1], dtype=np.int32)
+    for dx, dy in ((0.0, 0.0), (0.04, 0.0), (0.0, -0.04), (-0.028, 0.028)):
+        start = rim + np.array([dx, dy, 0.05])
+        dist = mujoco.mj_ray(sim.model, sim.data, start, np.array([0.0, 0.0, -1.0]), None, 1, -1, geom)
+        assert sim.model.geom(int(geom[0])).name == "mug_bottom"
+        assert dist - 0.05 == pytest.approx(0.10, abs=1e-6)
+
+
+def test_the_mug_held_in_the_left_hand_at_home_stands_upright(sim):
+    sim.attach_tool("mug", "left")
+    x_into_cup = sim.tool_pose("left").matrix()[:3, 0]
+    np.testing.assert_allclose(x_into_cup, [0.0, 0.0, -1.0], atol=1e-6)

@@ -1,6 +1,6 @@
 # "Clean the mug!" -- Table 7.1 (left column), Sec. 7.1-7.3. Schema: ros_ws/src/task_planner/README.md.
-# The simulator cannot grasp the mug (welds exist for the tools only): the left hand's Cartesian task
-# holds its pose next to the mug (the thesis' mug-holding hand) while the sponge circles inside it.
+# The mug stands on the table (a hollow cup, inner radius 4.5 cm); the left hand's Cartesian task holds
+# its pose (the thesis' mug-holding hand) while the sponge circles inside the cup.
 name: mug
 description: "Clean the mug! -- both arms, torso; sponge circles inside the mug, force limits +-20 N"
 actuators: [left_arm, right_arm, torso]      # Table 7.1 "both arms, torso" (no base)
@@ -10,9 +10,9 @@ tools:
     grasp_tcp: {position: [0.0, 0.0, 0.13], rpy: [0.0, -1.5707963267948966, 0.0]}  # = sim sponge_tcp
 surfaces:
   mug_opening:
-    position: [0.45, -0.95, 0.825]           # sim site mug_rim
+    position: [0.45, -0.95, 0.8305]          # sim site mug_rim (the mug resting on the table)
     rpy: [0.0, 1.5707963267948966, 0.0]      # x = down into the mug
-    size: [0.07, 0.07]                       # inner diameter 8 cm minus a margin
+    size: [0.07, 0.07]                       # inner diameter 9 cm minus a margin
 hierarchy:                                   # Table 7.1 order
   name: mug
   projector_type: augmented_dynamic
@@ -53,7 +53,7 @@ motion:
     approach_speed: 0.12
     contact_speed: 0.04
     strokes:
-      - circle: {center: [0.0, 0.0], radius: 0.025, turns: 3}
+      - circle: {center: [0.0, 0.0], radius: 0.015, turns: 3}   # pad half-diagonal 2.5 cm, inner radius 4.5 cm
     approach_alternatives:
       - []
       - [[-0.25, 0.0, -0.15]]                # from above, 15 cm towards the robot

@@ -1,4 +1,4 @@
-"""Tools of Table 7.1 (sponge for the mug, window wiper, broom) and the rigid grasp mechanism.
+"""Tools of Table 7.1 (sponge for the mug, window wiper, broom), the mug, and the rigid grasp mechanism.
 
 Each tool is a free body in the scene whose origin is its grasp frame (site ``{tool}_grasp``) and
 whose tool frame is the site ``{tool}_tcp`` (x axis = pressing direction, as in Table 7.1). The scene
@@ -17,8 +17,8 @@ import numpy as np
 
 from .errors import UnknownNameError
 
-TOOL_NAMES: tuple[str, ...] = ("sponge", "wiper", "broom")
-"""Tools in the default scene."""
+TOOL_NAMES: tuple[str, ...] = ("sponge", "wiper", "broom", "mug")
+"""Objects a hand can hold in the default scene: the Table 7.1 tools and the mug."""
 HAND_SIDES: tuple[str, ...] = ("left", "right")
 """Hands that can hold a tool."""
 

@@ -20,6 +20,7 @@
     <material name="groundplane" texture="groundplane" texuniform="true" texrepeat="5 5" reflectance="0.1"/>
     <material name="wood" rgba="0.55 0.38 0.22 1"/>
     <material name="glass" rgba="0.7 0.85 1 0.35"/>
+    <material name="ceramic" rgba="0.92 0.92 0.95 1"/>
   </asset>
 
   <default>
@@ -56,11 +57,35 @@
       <geom name="table_leg_4" type="box" size="0.025 0.025 0.34" pos="-0.36 -0.26 0.34" material="wood"/>
     </body>
 
-    <body name="mug" pos="0.45 -0.95 0.775" childclass="object">
+    <!-- the mug: a hollow cup (inner radius 4.5 cm, 11 cm high, 1 cm bottom) of 16 wall boxes, graspable like
+         the tools. Its body origin is its grasp frame (mug_grasp, on the side of the cup facing the hand); the cup
+         sits in the frame "cup" (origin = cup centre, z up), turned so that the cup stands upright when the left
+         hand grasps it in the home pose. mug_tcp = rim centre, x axis down into the cup (the surface to clean). -->
+    <body name="mug" pos="0.3175963 -0.9625804 0.7755" quat="0.7573868 -0.2177236 0.5805374 -0.2047875" childclass="object">
       <freejoint name="mug_free"/>
-      <geom name="mug_body" type="cylinder" size="0.04 0.05" mass="0.3" rgba="0.9 0.9 0.9 1"/>
-      <geom name="mug_handle" type="box" size="0.01 0.008 0.03" pos="0.05 0 0" mass="0.02" rgba="0.9 0.9 0.9 1"/>
-      <site name="mug_rim" pos="0 0 0.05" size="0.01"/>
+      <site name="mug_grasp" size="0.01"/>
+      <frame name="cup" pos="0.02496906 0.01793428 0.1293983" quat="0.7573868 0.2177236 -0.5805374 0.2047875">
+        <geom name="mug_bottom" type="cylinder" size="0.053 0.005" pos="0 0 -0.05" mass="0.07" material="ceramic"/>
+        <geom name="mug_wall_0" type="box" size="0.004 0.0105 0.055" pos="0.04900 0.00000 0" euler="0 0 0.000000" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_1" type="box" size="0.004 0.0105 0.055" pos="0.04527 0.01875 0" euler="0 0 0.392699" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_2" type="box" size="0.004 0.0105 0.055" pos="0.03465 0.03465 0" euler="0 0 0.785398" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_3" type="box" size="0.004 0.0105 0.055" pos="0.01875 0.04527 0" euler="0 0 1.178097" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_4" type="box" size="0.004 0.0105 0.055" pos="0.00000 0.04900 0" euler="0 0 1.570796" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_5" type="box" size="0.004 0.0105 0.055" pos="-0.01875 0.04527 0" euler="0 0 1.963495" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_6" type="box" size="0.004 0.0105 0.055" pos="-0.03465 0.03465 0" euler="0 0 2.356194" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_7" type="box" size="0.004 0.0105 0.055" pos="-0.04527 0.01875 0" euler="0 0 2.748894" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_8" type="box" size="0.004 0.0105 0.055" pos="-0.04900 0.00000 0" euler="0 0 3.141593" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_9" type="box" size="0.004 0.0105 0.055" pos="-0.04527 -0.01875 0" euler="0 0 3.534292" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_10" type="box" size="0.004 0.0105 0.055" pos="-0.03465 -0.03465 0" euler="0 0 3.926991" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_11" type="box" size="0.004 0.0105 0.055" pos="-0.01875 -0.04527 0" euler="0 0 4.319690" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_12" type="box" size="0.004 0.0105 0.055" pos="-0.00000 -0.04900 0" euler="0 0 4.712389" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_13" type="box" size="0.004 0.0105 0.055" pos="0.01875 -0.04527 0" euler="0 0 5.105088" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_14" type="box" size="0.004 0.0105 0.055" pos="0.03465 -0.03465 0" euler="0 0 5.497787" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_15" type="box" size="0.004 0.0105 0.055" pos="0.04527 -0.01875 0" euler="0 0 5.890486" mass="0.014" material="ceramic"/>
+        <geom name="mug_handle" type="box" size="0.008 0.012 0.03" pos="0 0.063 0.005" mass="0.02" material="ceramic"/>
+        <site name="mug_rim" pos="0 0 0.055" size="0.01"/>
+        <site name="mug_tcp" pos="0 0 0.055" quat="0.7071068 0 0.7071068 0" size="0.01"/>
+      </frame>
     </body>
 
     <!-- tools. Each tool body's origin IS its grasp frame ({tool}_grasp); the hand's {side}_grasp site is
@@ -69,7 +94,7 @@
       <freejoint name="sponge_free"/>
       <site name="sponge_grasp" size="0.01"/>
       <geom name="sponge_holder" type="capsule" size="0.015 0.04" pos="0 0 0.04" mass="0.05" rgba="0.2 0.2 0.8 1"/>
-      <geom name="sponge_pad" type="box" size="0.045 0.035 0.025" pos="0 0 0.105" mass="0.03" rgba="1 0.9 0.2 1"/>
+      <geom name="sponge_pad" type="box" size="0.018 0.018 0.02" pos="0 0 0.11" mass="0.02" rgba="1 0.9 0.2 1"/>
       <site name="sponge_tcp" pos="0 0 0.13" quat="0.7071068 0 -0.7071068 0" size="0.01"/>
     </body>
 
@@ -102,9 +127,11 @@
     <exclude body1="left_hand" body2="sponge"/>
     <exclude body1="left_hand" body2="wiper"/>
     <exclude body1="left_hand" body2="broom"/>
+    <exclude body1="left_hand" body2="mug"/>
     <exclude body1="right_hand" body2="sponge"/>
     <exclude body1="right_hand" body2="wiper"/>
     <exclude body1="right_hand" body2="broom"/>
+    <exclude body1="right_hand" body2="mug"/>
   </contact>
 
   <!-- rigid grasps: one weld per hand and tool, off until Simulator.attach_tool() sets its relative pose
@@ -113,8 +140,10 @@
     <weld name="grasp_left_sponge" body1="left_hand" body2="sponge" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <weld name="grasp_left_wiper" body1="left_hand" body2="wiper" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <weld name="grasp_left_broom" body1="left_hand" body2="broom" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <weld name="grasp_left_mug" body1="left_hand" body2="mug" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <weld name="grasp_right_sponge" body1="right_hand" body2="sponge" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <weld name="grasp_right_wiper" body1="right_hand" body2="wiper" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
     <weld name="grasp_right_broom" body1="right_hand" body2="broom" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
+    <weld name="grasp_right_mug" body1="right_hand" body2="mug" active="false" solref="0.002 1" solimp="0.999 0.9999 0.001 0.5 2"/>
   </equality>
 </mujoco>
