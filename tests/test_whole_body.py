@@ -165,3 +165,18 @@ def test_a_task_force_held_at_its_limit_does_not_drive_the_base_through_the_dead
     print(f"base twist after 0.2 s pressing: no dead band {twists[0.0]}, 15 N dead band {twists[15.0]}")
     assert math.hypot(*twists[0.0][:2]) > 1e-3  # the saturated force keeps pushing the base
     assert max(abs(v) for v in twists[15.0]) == 0.0
+
+
+def test_every_task_type_builds_from_the_defaults_of_the_schema():
+    """A task given only its type (and a frame where it needs one) gets the schema's documented parameter
+    defaults, and those are values the task accepts (torso_workspace's load_force once defaulted to 0 N,
+    which the load-dependent boundaries (3.44) reject)."""
+    from wbc_controller.hierarchy_spec import TASK_TYPES
+
+    tasks = [{"name": f"t_{kind}", "type": kind, **({"frame": "right_tcp"} if rule["frame"] else {})}
+             for kind, rule in TASK_TYPES.items()]
+    spec = spec_from_mapping({"name": "defaults", "levels": [{"tasks": [t]} for t in tasks]})
+    ctl = WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml"), spec)
+    built = {spec.name: task for level in ctl._active.levels for spec, task in level}
+    assert built.keys() == {t["name"] for t in tasks}
+    assert built["t_torso_workspace"].f_load == TASK_TYPES["torso_workspace"]["params"]["load_force"] == 470.0

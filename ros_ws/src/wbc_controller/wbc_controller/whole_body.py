@@ -250,7 +250,7 @@ class WholeBodyController:
         if t.type == "torso_workspace":
             lim2, lim3 = p.get("tau2_limit", 140.0), p.get("tau3_limit", 140.0)
             return TorsoWorkspace(r, p.get("d0", 0.1), p.get("f_max", 50.0), xi if t.damping_ratio else 0.3,
-                                  p.get("load_force", 0.0), p.get("load_angle", math.pi / 2), (-lim2, lim2),
+                                  p.get("load_force", 470.0), p.get("load_angle", math.pi / 2), (-lim2, lim2),
                                   (-lim3, lim3), name=t.name)
         raise HierarchySpecError("type", f"unknown task type {t.type!r}")  # validate() prevents this
 
