@@ -6,8 +6,9 @@
 The simulator node runs in real time (1 kHz /clock, /joint_states, /odom; tool poses and
 wrenches at 100 Hz), and this process publishes the controller's topics (/joint_effort_command,
 /cmd_vel, /storage_functions, /hierarchy_state) at 1 kHz. The recorder's CPU time comes from
-/proc/<pid>/stat; drops from its own count (publisher sequence gaps, message-lost events).
-Prints one table.
+/proc/<pid>/task/*/stat, split into its Python thread and the DDS threads (receive, events);
+the message rate in the window from the bag's log times; drops from the recorder's own count
+(publisher sequence gaps, message-lost events). Prints one table.
 """
 
 from __future__ import annotations
@@ -25,9 +26,29 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds
 
 
-def cpu_seconds(pid: int) -> float:
-    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+def cpu_seconds(pid: int) -> tuple[float, float]:
+    """CPU time [s] of the process's main (Python) thread and of all its other threads."""
+    main = other = 0.0
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            fields = (task / "stat").read_text().rsplit(")", 1)[1].split()
+        except OSError:
+            continue  # the thread ended
+        t = (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+        if task.name == str(pid):
+            main += t
+        else:
+            other += t
+    return main, other
+
+
+def messages_between(bag_dir: Path, start_ns: int, end_ns: int) -> int:
+    """Messages of the bag under ``bag_dir`` received (log time) between the two times [ns]."""
+    from mcap.reader import make_reader
+
+    (path,) = bag_dir.glob("*/*.mcap")
+    with open(path, "rb") as fh:
+        return sum(1 for _ in make_reader(fh).iter_messages(start_time=start_ns, end_time=end_ns))
 
 
 def main() -> None:
@@ -62,7 +83,7 @@ def main() -> None:
             graph.wait_for_node("/recorder", 30.0, rec)
             graph.spin_until(lambda: all(p.get_subscription_count() for p, _ in pubs.values()), 20.0, "recorder")
             graph.spin_for(1.0)
-            c0, t0 = cpu_seconds(rec.proc.pid), time.monotonic()
+            c0, t0, w0 = cpu_seconds(rec.proc.pid), time.monotonic(), time.time_ns()
             sent, next_t = 0, time.monotonic()
             while time.monotonic() - t0 < args.seconds:
                 for pub, msg in pubs.values():
@@ -70,13 +91,14 @@ def main() -> None:
                 sent += 1
                 next_t += 0.001
                 graph.executor.spin_once(timeout_sec=max(0.0, next_t - time.monotonic()))
-            wall = time.monotonic() - t0
-            cpu = cpu_seconds(rec.proc.pid) - c0
+            wall, w1 = time.monotonic() - t0, time.time_ns()
+            cpu_main, cpu_dds = (b - a for a, b in zip(c0, cpu_seconds(rec.proc.pid)))
             graph.spin_for(1.0)
         finally:
             rec.stop()
             sim.stop()
         out = rec.output()
+        in_window = messages_between(Path(tmp), w0, w1)
     rows = re.findall(r"^(/\S+)\s+(\S+)\s+(\d+)\s+(\d+)", out, flags=re.M)
     total = sum(int(r[2]) for r in rows)
     dropped = sum(int(r[3]) for r in rows)
@@ -85,9 +107,16 @@ def main() -> None:
     print(f"{'messages recorded (whole run)':<44} {total:>12}")
     print(f"{'messages dropped (gaps or lost events)':<44} {dropped:>12}")
     print(f"{'controller-topic rate published [Hz]':<44} {sent / wall:>12.0f}")
-    print(f"{'recorder CPU [% of one core]':<44} {100 * cpu / wall:>12.1f}")
+    unaccounted = sum(sent - int(count) - int(drop) for topic, _, count, drop in rows if topic in pubs)
+    print(f"{'controller-topic messages lost, uncounted':<44} {unaccounted:>12}")
+    print(f"{'messages/s recorded in the window':<44} {in_window / wall:>12.0f}")
+    print(f"{'recorder CPU [% of one core]':<44} {100 * (cpu_main + cpu_dds) / wall:>12.1f}")
+    print(f"{'  Python thread (take, write, loop)':<44} {100 * cpu_main / wall:>12.1f}")
+    print(f"{'  DDS threads (receive, events)':<44} {100 * cpu_dds / wall:>12.1f}")
+    print(f"{'recorder CPU per message [us]':<44} {1e6 * (cpu_main + cpu_dds) / max(in_window, 1):>12.1f}")
+    print(f"  {'topic':<32} {'type':<36} {'recorded':>8} {'dropped':>7} {'published':>9}")
     for topic, msgtype, count, drop in rows:
-        print(f"  {topic:<32} {msgtype:<36} {count:>8} {drop:>6}")
+        print(f"  {topic:<32} {msgtype:<36} {count:>8} {drop:>7} {sent if topic in pubs else '':>9}")
 
 
 if __name__ == "__main__":

@@ -14,17 +14,21 @@ from __future__ import annotations
 
 import os
 import sys
+import time
 from datetime import datetime
 from pathlib import Path
 
 import rclpy
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy._rclpy_pybind11 import RCLError
+from rclpy.callback_groups import ReentrantCallbackGroup
 from rclpy.event_handler import SubscriptionEventCallbacks
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.qos import HistoryPolicy, QoSProfile, ReliabilityPolicy
+from rclpy.subscription import Subscription
 
-from .recording.bag_writer import BagError, BagWriter, TopicRecord, reindex
+from .recording.bag_writer import BagError, BagWriter, reindex
 from .recording.msg_definitions import MessageDefinitionError
 
 DEFAULT_TOPICS = [
@@ -49,8 +53,12 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     "chunk_size": (256 * 1024, "MCAP chunk size [bytes]; at most one chunk is lost on SIGKILL"),
     "compression": ("lz4", "chunk compression: none, lz4 or zstd"),
     "queue_depth": (1000, "subscription history depth [messages]"),
+    "take_period": (0.02, "how often the queues are emptied [s]; must stay well below queue_depth / rate"),
     "discovery_period": (0.2, "how often the graph is checked for new topics [s]"),
 }
+# How often the executor runs one callback (timers, QoS events, parameter services): a round
+# costs ~0.6 ms with this node's ~50 wait-set entries, 0.3 % of a core at this rate.
+SERVICE_PERIOD = 0.2
 
 
 def _duration(d) -> dict[str, int]:
@@ -78,10 +86,19 @@ def _qos_profiles(profiles) -> list[dict]:
 
 class _TopicStats:
     def __init__(self) -> None:
-        self.last_seq: int | None = None
+        self.next_seq = 0  # publication sequence number expected next; 0: unknown (DDS counts from 1)
         self.gaps = 0
         self.lost_events = 0
         self.single_publisher = True
+
+
+class _TakenByDrain(ReentrantCallbackGroup):
+    """Keeps the subscriptions out of the executor's wait set, which would otherwise return (and
+    cost a wait-set round) for every message; ``RecorderNode.drain`` takes them in batches. Their
+    QoS event handlers (message lost, incompatible QoS or type) stay with the executor."""
+
+    def can_execute(self, entity) -> bool:
+        return not isinstance(entity, Subscription)
 
 
 class RecorderNode(Node):
@@ -96,14 +113,16 @@ class RecorderNode(Node):
         bad = [t for t in topics if not t.startswith("/")]
         if bad:
             raise BagError(f"topics must be absolute names starting with '/': {bad}")
-        if int(p["queue_depth"]) < 1 or float(p["discovery_period"]) <= 0.0:
-            raise BagError("queue_depth must be >= 1 and discovery_period > 0")
+        if int(p["queue_depth"]) < 1 or float(p["take_period"]) <= 0.0 or float(p["discovery_period"]) <= 0.0:
+            raise BagError("queue_depth must be >= 1, take_period and discovery_period > 0")
         root = p["output_dir"] or os.path.join(os.environ.get("WBC_ROOT", "."), "bags")
         stamp = datetime.now().strftime("%Y%m%d_%H%M%S")
         self.bag_path = Path(root) / f"{stamp}_{p['run']}"
         self.writer = BagWriter(self.bag_path, chunk_size=int(p["chunk_size"]), compression=p["compression"])
         self.wanted = topics
         self.depth = int(p["queue_depth"])
+        self.take_period = float(p["take_period"])
+        self._group = _TakenByDrain()
         self.stats: dict[str, _TopicStats] = {}
         self.errors: dict[str, str] = {}
         self._subs = []
@@ -113,6 +132,8 @@ class RecorderNode(Node):
         self.get_logger().info(f"recording {len(topics)} topics into {self.bag_path}")
 
     def _discover(self) -> None:
+        if len(self.writer.topics) + len(self.errors) == len(self.wanted):
+            return  # every topic is subscribed or failed: no graph query
         types = dict(self.get_topic_names_and_types())
         for topic in self.wanted:
             if topic in self.writer.topics or topic in self.errors or topic not in types:
@@ -143,23 +164,39 @@ class RecorderNode(Node):
             st = _TopicStats()
             self.stats[topic] = st
             events = SubscriptionEventCallbacks(message_lost=lambda e, st=st: self._on_lost(st, e))
-            on_message = self._make_callback(rec, st)
-            sub = self.create_subscription(_type_class(msgtype), topic, on_message, qos, raw=True, event_callbacks=events)
-            self._subs.append((sub, on_message))
+            sub = self.create_subscription(
+                _type_class(msgtype), topic, _never_called, qos, raw=True, event_callbacks=events,
+                callback_group=self._group,
+            )
+            self._subs.append((sub, rec, st))
 
-    def drain(self) -> int:
-        """Write every message already waiting in the subscriptions' queues; returns how many.
+    def drain(self) -> None:
+        """Write every message waiting in the subscriptions' queues.
 
-        The executor pays a wait-set round per callback (~0.1 ms here), too much for the stack's
-        ~6000 messages/s; taking the queued messages directly after each wake-up batches them.
+        The hot path of the recorder (~7000 messages/s): take, check the sequence number, write.
         """
-        n = 0
-        for sub, on_message in self._subs:
+        write = self.writer.write
+        for sub, rec, st in self._subs:
+            take, msg_type, expected = sub.handle.take_message, sub.msg_type, st.next_seq
             with sub.handle:
-                while (taken := sub.handle.take_message(sub.msg_type, True)) is not None:
-                    on_message(*taken)
-                    n += 1
-        return n
+                while (taken := take(msg_type, True)) is not None:
+                    data, info = taken
+                    seq = info["publication_sequence_number"]
+                    expected = expected + 1 if seq == expected else self._sequence_jump(rec.name, st, expected, seq)
+                    write(rec, data, info["received_timestamp"], info["source_timestamp"])
+            st.next_seq = expected
+
+    def _sequence_jump(self, topic: str, st: _TopicStats, expected: int, seq: int | None) -> int:
+        """A message that is not the next in sequence: the first one, one after lost messages, or
+        one of another publisher. Returns the sequence number expected next."""
+        if seq is None:
+            return 0  # the middleware gives no sequence numbers
+        if expected and seq > expected and st.single_publisher:
+            st.gaps += seq - expected
+        elif expected and seq < expected:
+            # sequence numbers are per publisher: with several, gaps say nothing
+            st.single_publisher = self.count_publishers(topic) <= 1
+        return seq + 1
 
     def _fail(self, topic: str, reason: str) -> None:
         self.errors[topic] = reason
@@ -168,24 +205,6 @@ class RecorderNode(Node):
     @staticmethod
     def _on_lost(st: _TopicStats, event) -> None:
         st.lost_events += int(getattr(event, "total_count_change", 1))
-
-    def _make_callback(self, rec: TopicRecord, st: _TopicStats):
-        writer = self.writer
-        topic = rec.name
-
-        def on_message(data: bytes, info: dict) -> None:
-            writer.write(rec, data, info["received_timestamp"], info["source_timestamp"])
-            seq = info["publication_sequence_number"]
-            if seq is None:
-                return
-            if st.last_seq is not None and seq > st.last_seq + 1 and st.single_publisher:
-                st.gaps += seq - st.last_seq - 1
-            if st.last_seq is not None and seq <= st.last_seq:
-                # sequence numbers are per publisher: with several, gaps say nothing
-                st.single_publisher = self.count_publishers(topic) <= 1
-            st.last_seq = seq
-
-        return on_message
 
     def drops(self) -> dict[str, int]:
         """Per topic: a lost sample shows both as a sequence gap and (when DDS notices) as a
@@ -200,10 +219,13 @@ class RecorderNode(Node):
             self.writer.write_metadata()
 
     def close(self) -> str:
-        """Close the bag and return a summary table."""
+        """Write what is still queued, close the bag and return a summary table."""
+        try:
+            self.drain()
+        finally:
+            self._store_drops(write=False)
+            self.writer.close()
         drops = self.drops()
-        self._store_drops(write=False)
-        self.writer.close()
         lines = [f"bag: {self.bag_path}", f"{'topic':<28} {'type':<36} {'messages':>9} {'dropped':>8}"]
         for topic in self.wanted:
             rec = self.writer.topics.get(topic)
@@ -214,6 +236,10 @@ class RecorderNode(Node):
             else:
                 lines.append(f"{topic:<28} {'(' + self.errors.get(topic, 'no publisher seen') + ')':<36}")
         return "\n".join(lines)
+
+
+def _never_called(_msg) -> None:
+    raise AssertionError("the recorder's subscriptions are taken by RecorderNode.drain, not the executor")
 
 
 def _type_class(msgtype: str):
@@ -236,11 +262,20 @@ def main(args: list[str] | None = None) -> None:
         node = RecorderNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
+        # Sleep, then empty all queues: one wake-up per take_period (20 ms) instead of one per
+        # message. The queues (queue_depth, 1000) hold a second at 1 kHz.
+        next_service = time.monotonic()
         while rclpy.ok():
-            executor.spin_once(timeout_sec=0.1)  # timers, events, and a wake-up on new messages
+            time.sleep(node.take_period)
             node.drain()
+            if time.monotonic() >= next_service:
+                next_service += SERVICE_PERIOD
+                executor.spin_once(timeout_sec=0)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
+    except RCLError:
+        if rclpy.ok():  # a real failure, not an executor round racing the shutdown by a signal
+            raise
     except BagError as err:
         print(f"recorder: {err}", flush=True)
         raise SystemExit(2) from None

@@ -1,17 +1,17 @@
 """A rosbag2 bag directory (``metadata.yaml`` + one ``.mcap`` file) written from serialized CDR
 messages, readable by ``ros2 bag``, Foxglove and rosbags' AnyReader. ROS-free.
 
-Crash behaviour: chunks go to the file unbuffered as they fill and ``metadata.yaml`` is rewritten
-every ``metadata_period`` seconds, so a process killed with SIGKILL leaves every completed chunk on
-disk; :func:`reindex` then rebuilds the MCAP summary and the metadata (what ``ros2 bag reindex``
-does) so that any reader opens the bag up to its last complete chunk.
+Crash behaviour: chunks go to the file as they fill (:class:`McapWriter`) and ``metadata.yaml``
+is rewritten by each :meth:`BagWriter.write_metadata` (the recorder: every second), so a process
+killed with SIGKILL leaves every completed chunk on disk; :func:`reindex` then rebuilds the MCAP
+summary and the metadata (what ``ros2 bag reindex`` does) so that any reader opens the bag up to
+its last complete chunk.
 """
 
 from __future__ import annotations
 
 import os
 import struct
-import time
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,12 +19,14 @@ import yaml
 from mcap.exceptions import McapError
 from mcap.records import Channel, Message, Schema
 from mcap.stream_reader import StreamReader
-from mcap.writer import CompressionType, Writer
 
+from .mcap_writer import COMPRESSIONS, McapWriter
 from .msg_definitions import ros2msg_definition
 
 STORAGE = "mcap"
 ROSBAG2_VERSION = 9
+# libyaml's emitter when PyYAML has it: the pure-Python one takes ~5 ms for the recorder's metadata
+_YAML_DUMPER = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 
 
 class BagError(RuntimeError):
@@ -43,29 +45,6 @@ class TopicRecord:
     count: int = 0
 
 
-class _ChunkFlushingFile:
-    """A buffered binary file that hands every large write (an MCAP chunk) to the OS at once, so
-    a SIGKILL loses at most the chunk being filled."""
-
-    def __init__(self, path: Path) -> None:
-        self._file = open(path, "wb")  # noqa: SIM115 - closed in close()
-
-    def write(self, data: bytes) -> int:
-        n = self._file.write(data)
-        if len(data) >= 4096:
-            self._file.flush()
-        return n
-
-    def tell(self) -> int:
-        return self._file.tell()
-
-    def flush(self) -> None:
-        self._file.flush()
-
-    def close(self) -> None:
-        self._file.close()
-
-
 class BagWriter:
     """Write serialized messages into ``<path>/metadata.yaml`` + ``<path>/<name>_0.mcap``.
 
@@ -73,30 +52,26 @@ class BagWriter:
         path: bag directory to create; must not exist yet.
         chunk_size: MCAP chunk size [bytes]; smaller chunks lose less on a crash.
         compression: "none", "lz4" or "zstd" (per chunk; rosbag2 reads all three).
-        metadata_period: how often metadata.yaml is refreshed while recording [s].
     """
 
-    def __init__(
-        self, path: Path, *, chunk_size: int = 256 * 1024, compression: str = "lz4", metadata_period: float = 1.0
-    ) -> None:
+    def __init__(self, path: Path, *, chunk_size: int = 256 * 1024, compression: str = "lz4") -> None:
         self.path = Path(path)
         if self.path.exists():
             raise BagError(f"bag directory {self.path} exists already; choose another run name")
-        kinds = {"none": CompressionType.NONE, "lz4": CompressionType.LZ4, "zstd": CompressionType.ZSTD}
-        if compression not in kinds:
-            raise BagError(f"compression {compression!r}; valid choices: {sorted(kinds)}")
+        if compression not in COMPRESSIONS:
+            raise BagError(f"compression {compression!r}; valid choices: {sorted(COMPRESSIONS)}")
         self.path.mkdir(parents=True)
         self.file_name = f"{self.path.name}_0.mcap"
-        self._stream = _ChunkFlushingFile(self.path / self.file_name)
-        self._writer = Writer(self._stream, chunk_size=chunk_size, compression=kinds[compression])
-        self._writer.start(profile="ros2", library="wbc_controller.recording")
+        self._mcap = McapWriter(
+            self.path / self.file_name,
+            chunk_size=chunk_size,
+            compression=compression,
+            profile="ros2",
+            library="wbc_controller.recording",
+        )
         self.topics: dict[str, TopicRecord] = {}
         self._schemas: dict[str, int] = {}
-        self.start_ns: int | None = None
-        self.end_ns: int | None = None
         self.custom_data: dict[str, str] = {}
-        self._metadata_period = metadata_period
-        self._next_metadata = time.monotonic()
         self.closed = False
         self.write_metadata()
 
@@ -108,9 +83,9 @@ class BagWriter:
             return self.topics[name]
         if msgtype not in self._schemas:
             definition = ros2msg_definition(msgtype)
-            self._schemas[msgtype] = self._writer.register_schema(msgtype, "ros2msg", definition.encode())
+            self._schemas[msgtype] = self._mcap.add_schema(msgtype, "ros2msg", definition.encode())
         qos = list(qos_profiles or [])
-        channel = self._writer.register_channel(
+        channel = self._mcap.add_channel(
             name,
             "cdr",
             self._schemas[msgtype],
@@ -122,28 +97,21 @@ class BagWriter:
 
     def write(self, topic: TopicRecord, data: bytes, log_time_ns: int, publish_time_ns: int | None = None) -> None:
         """Append one serialized (CDR) message received at ``log_time_ns`` [ns since epoch]."""
-        self._writer.add_message(
-            topic.channel_id, log_time_ns, data, publish_time_ns or log_time_ns, sequence=topic.count
+        self._mcap.add_message(  # the MCAP sequence field is 32 bits wide: it wraps
+            topic.channel_id, topic.count & 0xFFFFFFFF, log_time_ns, publish_time_ns or log_time_ns, data
         )
         topic.count += 1
-        if self.start_ns is None or log_time_ns < self.start_ns:
-            self.start_ns = log_time_ns
-        if self.end_ns is None or log_time_ns > self.end_ns:
-            self.end_ns = log_time_ns
-        if time.monotonic() >= self._next_metadata:
-            self.write_metadata()
 
     def write_metadata(self) -> None:
         """(Re)write metadata.yaml atomically with the counts so far."""
-        self._next_metadata = time.monotonic() + self._metadata_period
-        write_metadata(self.path, self.file_name, self.topics.values(), self.start_ns, self.end_ns, self.custom_data)
+        start, end = self._mcap.time_range()
+        write_metadata(self.path, self.file_name, self.topics.values(), start, end, self.custom_data)
 
     def close(self) -> None:
         """Finish the MCAP file (summary, footer) and write the final metadata.yaml."""
         if self.closed:
             return
-        self._writer.finish()
-        self._stream.close()
+        self._mcap.finish()
         self.write_metadata()
         self.closed = True
 
@@ -187,7 +155,7 @@ def write_metadata(path, file_name, topics, start_ns, end_ns, custom_data) -> No
         "ros_distro": "jazzy",
     }
     tmp = Path(path) / "metadata.yaml.tmp"
-    tmp.write_text(yaml.safe_dump({"rosbag2_bagfile_information": info}, sort_keys=False))
+    tmp.write_text(yaml.dump({"rosbag2_bagfile_information": info}, Dumper=_YAML_DUMPER, sort_keys=False))
     os.replace(tmp, Path(path) / "metadata.yaml")
 
 
@@ -206,18 +174,17 @@ def reindex(path: Path) -> int:
     schema_ids: dict[int, int] = {}
     schema_names: dict[int, str] = {}
     topics: dict[int, TopicRecord] = {}
-    start = end = None
-    total = 0
-    with open(src, "rb") as fh, open(tmp, "wb") as out:
-        writer = Writer(out, compression=CompressionType.LZ4)
-        writer.start(profile="ros2", library="wbc_controller.recording.reindex")
+    writer = McapWriter(
+        tmp, chunk_size=256 * 1024, compression="lz4", profile="ros2", library="wbc_controller.recording.reindex"
+    )
+    with open(src, "rb") as fh:
         try:  # records stream in file order: schemas and channels precede their messages
             for record in StreamReader(fh).records:
                 if isinstance(record, Schema) and record.id not in schema_ids:
-                    schema_ids[record.id] = writer.register_schema(record.name, record.encoding, record.data)
+                    schema_ids[record.id] = writer.add_schema(record.name, record.encoding, record.data)
                     schema_names[record.id] = record.name
                 elif isinstance(record, Channel) and record.id not in topics:
-                    new_id = writer.register_channel(
+                    new_id = writer.add_channel(
                         record.topic, record.message_encoding, schema_ids[record.schema_id], record.metadata
                     )
                     topics[record.id] = TopicRecord(
@@ -229,14 +196,12 @@ def reindex(path: Path) -> int:
                     )
                 elif isinstance(record, Message):
                     rec = topics[record.channel_id]
-                    writer.add_message(rec.channel_id, record.log_time, record.data, record.publish_time, record.sequence)
+                    writer.add_message(rec.channel_id, record.sequence, record.log_time, record.publish_time, record.data)
                     rec.count += 1
-                    total += 1
-                    start = record.log_time if start is None else min(start, record.log_time)
-                    end = record.log_time if end is None else max(end, record.log_time)
         except (McapError, EOFError, ValueError, OSError, struct.error):
             pass  # a truncated tail: keep every record before it
-        writer.finish()
+    start, end = writer.time_range()
+    writer.finish()
     os.replace(tmp, src)
     old = {}
     meta = path / "metadata.yaml"
@@ -245,4 +210,4 @@ def reindex(path: Path) -> int:
     custom = dict(old.get("custom_data") or {})
     custom["reindexed"] = "true"
     write_metadata(path, src.name, topics.values(), start, end, custom)
-    return total
+    return sum(t.count for t in topics.values())
