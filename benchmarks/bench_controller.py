@@ -38,7 +38,7 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
     ctl = WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml",
                                                formulation=formulation), load_hierarchy(ROOT / hierarchy))
     sim = Simulator(SimConfig(scene="empty"))
-    parts: dict[str, list[float]] = {"robot state (M, C, g, kinematics)": [], "tasks + hierarchy": [],
+    parts: dict[str, list[float]] = {"robot state (M, g, M^-1, kinematics)": [], "tasks + hierarchy": [],
                                      "admittance + limits": [], "whole cycle": [],
                                      "whole cycle with storages and reports (every 10th)": []}
     for k in range(cycles + 50):
@@ -51,6 +51,7 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
         t0 = time.perf_counter()
         state = ctl.robot.state(y, y_dot)
         t1 = time.perf_counter()
+        # (C is computed on first read, by the admittance: it counts in "admittance + limits")
         if formulation == "projector_stack":  # stateless: safe to evaluate twice (multi_level keeps J history)
             ctl._evaluate(ctl._active, state, 0.001, False)
         t2 = time.perf_counter()
@@ -65,7 +66,7 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
             if report:
                 parts["whole cycle with storages and reports (every 10th)"].append(whole)
                 continue
-            parts["robot state (M, C, g, kinematics)"].append((t1 - t0) * 1e6)
+            parts["robot state (M, g, M^-1, kinematics)"].append((t1 - t0) * 1e6)
             if formulation == "projector_stack":
                 parts["tasks + hierarchy"].append((t2 - t1) * 1e6)
                 parts["admittance + limits"].append(max(0.0, whole - (t2 - t0) * 1e6))

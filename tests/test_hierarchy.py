@@ -227,3 +227,19 @@ def test_a_unilateral_level_with_no_active_rows_claims_nothing():
     for kind in ("augmented_dynamic", "successive_static"):
         with_empty = TaskHierarchy(kind).evaluate([empty, task], M).tau
         np.testing.assert_allclose(with_empty, task.tau, atol=1e-12)  # nothing above: unprojected
+
+
+def test_given_cholesky_factor_and_skipped_ratios_change_nothing():
+    """evaluate(M_factor=(L, M^-1)) equals factorizing M itself; ratios=False only drops the ratios."""
+    model, frames, _ = h.load_robot(allow_sample=True)
+    rng = np.random.default_rng(7)
+    _, M, Js = h.random_state(model, frames, rng)
+    n = model.nv
+    levels = [HierarchyLevel(J, rng.normal(size=n)) for J in [*h.full_rank_stack(Js, n, 3), np.eye(n)]]
+    L = np.linalg.cholesky(M)
+    for name in ("augmented_dynamic", "successive_dynamic", "augmented_acceleration"):
+        hier = TaskHierarchy(name)
+        ref = hier.evaluate(levels, M=M)
+        fast = hier.evaluate(levels, M=M, M_factor=(L, np.linalg.inv(M)), ratios=False)
+        np.testing.assert_allclose(fast.tau, ref.tau, rtol=1e-9, atol=1e-9 * np.max(np.abs(ref.tau)))
+        assert fast.ratios is None and ref.ratios.shape == (len(levels),)

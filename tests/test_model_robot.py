@@ -197,3 +197,18 @@ def test_another_robot_from_urdf_needs_only_a_yaml():
             tau = t.evaluate(arm.state(y)).tau.copy()
             g = fd_gradient(lambda z, t=t: t.evaluate(arm.state(z)).potential, y)
             assert np.max(np.abs(g + tau)) < 1e-5 * max(1.0, np.max(np.abs(tau)))
+
+
+def test_lazy_coriolis_of_a_stale_state_leaves_the_newer_state_intact(robot):
+    """C (2.7) is computed on first read; read from an older state it uses a Data of its own."""
+    rng = np.random.default_rng(8)
+    (y1, y2), (v1, v2) = [robot.random_configuration(rng) for _ in range(2)], rng.normal(size=(2, robot.nv))
+    old = robot.state(y1, v1)
+    new = robot.state(y2, v2)
+    J_new = np.array(new.data.J)
+    C_old = old.C
+    np.testing.assert_array_equal(new.data.J, J_new)  # the newer state's kinematics untouched
+    ref = robot.state(y1, v1, data=robot.model.createData())
+    np.testing.assert_allclose(C_old, ref.C, rtol=1e-12, atol=1e-12)
+    L = new.M_cholesky
+    np.testing.assert_allclose(L @ L.T, new.M, rtol=1e-12, atol=1e-12)

@@ -155,3 +155,33 @@ def test_justin_two_volumes_pushed_together_are_repelled():
         if found == 5:
             break
     assert found == 5
+
+
+def test_tasks_with_different_d0_share_one_narrow_phase_with_equal_results():
+    """A smaller query selects from the shared narrow phase at the largest announced d0: same pairs,
+    distances and rows (3.18), (3.20) as a query of its own; the larger task is unchanged."""
+    robot = RobotModel.from_yaml(MINI_YAML)
+    own = RobotModel.from_yaml(MINI_YAML)  # only the small task: its own narrow phase
+    strong = SelfCollisionAvoidance(robot, d0=0.06, f_max=100.0)
+    SelfCollisionAvoidance(robot, d0=D0, f_max=F_MAX)
+    strong_own = SelfCollisionAvoidance(own, d0=0.06, f_max=100.0)
+    assert robot.collision_query_distance == D0 and own.collision_query_distance == 0.06
+    rng = np.random.default_rng(45)
+    n_rows = 0
+    for _ in range(30):
+        y, yd = robot.random_configuration(rng), rng.normal(size=robot.nv)
+        st, st_own = robot.state(y, yd), own.state(y, yd)
+        full = st.all_pair_distances()
+        cd = st.collision_distances(0.06)
+        assert cd.pair_index.tolist() == np.flatnonzero(full < 0.06).tolist()
+        np.testing.assert_allclose(cd.distance, full[cd.pair_index], atol=1e-9)
+        np.testing.assert_array_equal(cd.points.reshape(-1, 2, 3)[:, 0], cd.point_a)
+        ev, ev_own = strong.evaluate(st), strong_own.evaluate(st_own)
+        n_rows += ev.dim
+        for f in ("x", "J", "x_dot", "F", "tau", "D"):
+            np.testing.assert_allclose(getattr(ev, f), getattr(ev_own, f), rtol=1e-12, atol=1e-12)
+        _, J_big, w_big = st.collision_rows(D0)
+        sel = np.flatnonzero(st.collision_distances(D0).distance < 0.06)
+        np.testing.assert_array_equal(J_big[sel], ev.J)
+        np.testing.assert_array_equal(st.collision_rows(0.06)[2], w_big[sel])
+    assert n_rows > 5

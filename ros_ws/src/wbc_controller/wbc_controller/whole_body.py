@@ -35,6 +35,7 @@ from .hierarchy import HierarchyLevel, TaskHierarchy
 from .hierarchy.transition import TimedTransition
 from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
 from .model import ConfigError, RobotModel
+from .readonly_arrays import ones
 from .tasks import (
     CartesianImpedance,
     EndStops,
@@ -46,6 +47,7 @@ from .tasks import (
 from .trajectory import CartesianTrajectory
 
 N_BASE = 3
+_new = object.__new__
 # stiffness-consistent projectors need a joint stiffness the hierarchy does not define (yet)
 NODE_PROJECTORS = ("successive_static", "successive_dynamic", "successive_acceleration",
                    "augmented_static", "augmented_dynamic", "augmented_acceleration")
@@ -159,9 +161,11 @@ class _Active:
     levels: list[list[tuple[TaskSpecData, object]]]  # per level: (spec, task object)
     relaxed: set[str] = field(default_factory=set)  # tasks whose spring targets were set from a measured state
     cartesian: dict[str, CartesianImpedance] = field(default_factory=dict)  # the Cartesian tasks by name
+    n_tasks: int = field(default=0, init=False)  # number of distinct task names
 
     def __post_init__(self) -> None:
         self.cartesian = {t.name: o for lvl in self.levels for t, o in lvl if isinstance(o, CartesianImpedance)}
+        self.n_tasks = len({t.name for lvl in self.levels for t, _ in lvl})
 
 
 class WholeBodyController:
@@ -172,6 +176,7 @@ class WholeBodyController:
         self.robot = RobotModel.from_yaml(config.robot_yaml)
         self.motor_joints = tuple(self.robot.joint_names[N_BASE:])
         self.tau_max = np.array([config.torque_limit.get(j, config.default_torque_limit) for j in self.motor_joints])
+        self._neg_tau_max = -self.tau_max
         self.admittance = AdmittanceImpedanceController(
             AdmittanceParams(mass=config.admittance_mass, damping=config.admittance_damping),
             compensate=config.coupling_compensation,
@@ -186,7 +191,7 @@ class WholeBodyController:
         self._blend: TimedTransition | None = None
         self._trajectories: dict[str, CartesianTrajectory] = {}
         self._last_storage: dict[str, tuple[float, float]] = {}  # name -> (t, S) of the last report
-        self._last_cmd = np.zeros(3)
+        self._last_cmd = (0.0, 0.0, 0.0)
 
     # ------------------------------------------------------------------ hierarchy
     @property
@@ -286,21 +291,21 @@ class WholeBodyController:
         return y, y_dot
 
     @staticmethod
-    def _level(evals, name: str) -> HierarchyLevel:
+    def _level(evals, name: str, last: bool = False) -> HierarchyLevel:
         """One hierarchy level from its tasks' evaluations (stacked rows, summed torques); the task
         library hands out validated read-only arrays, so no second validation (non-finite results
-        are caught at the end of the cycle)."""
-        if len(evals) == 1:
-            e = evals[0]
-            return HierarchyLevel.trusted(e.J, e.tau, e.activation, name)
-        acts = [e.activation for e in evals]
+        are caught at the end of the cycle).  The last level is never projected: no activation."""
+        acts = [] if last else [e.activation for e in evals]
+        # None: every row fully active (no activation, or the shared read-only ones() of the tasks)
         a = None
-        if any(x is not None for x in acts):
-            a = np.concatenate([np.ones(e.dim) if x is None else x for e, x in zip(evals, acts)])
-        tau = evals[0].tau.copy()
-        for e in evals[1:]:
+        if any(x is not None and x is not ones(x.size) for x in acts):
+            a = acts[0] if len(acts) == 1 else np.concatenate([ones(e.dim) if x is None else x for e, x in zip(evals, acts)])
+        if len(evals) == 1:
+            return HierarchyLevel.trusted(evals[0].J, evals[0].tau, a, name)
+        tau = evals[0].tau + evals[1].tau
+        for e in evals[2:]:
             tau += e.tau
-        return HierarchyLevel.trusted(np.vstack([e.J for e in evals]), tau, a, name)
+        return HierarchyLevel.trusted(np.concatenate([e.J for e in evals]), tau, a, name)
 
     def _evaluate(self, active: _Active, state, dt: float, storages: bool = True):
         """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals).
@@ -312,8 +317,9 @@ class WholeBodyController:
         potentials = [sum(e.potential for e in level) for level in evals]
         if self.config.formulation == "multi_level":
             return (*self._combine_multi_level(active, state, evals, dt), evals)
-        levels = [self._level(level, active.spec.levels[i].name) for i, level in enumerate(evals)]
-        result = active.hierarchy.evaluate(levels, state.M)
+        last = len(evals) - 1
+        levels = [self._level(level, active.spec.levels[i].name, i == last) for i, level in enumerate(evals)]
+        result = active.hierarchy.evaluate(levels, state.M, M_factor=(state.M_cholesky, state.M_inv), ratios=storages)
         out = []
         for lvl, V in zip(levels, potentials):
             T = 0.0 if storages else None
@@ -321,7 +327,7 @@ class WholeBodyController:
                 x_dot = lvl.J @ state.y_dot
                 T = 0.5 * float(x_dot @ np.linalg.pinv(lvl.J @ state.M_inv @ lvl.J.T, rcond=1e-8) @ x_dot)
             out.append((T, V, None))
-        return np.array(result.tau), np.array(result.ratios), out, evals
+        return np.array(result.tau), None if result.ratios is None else np.array(result.ratios), out, evals
 
     def _combine_multi_level(self, active: _Active, state, evals, dt: float):
         """(5.58)-(5.60) with the storages (5.64)/(5.65); J_dot by a backward difference over the cycle."""
@@ -375,25 +381,30 @@ class WholeBodyController:
             if progress >= 1.0:
                 self._previous = self._blend = None
             else:
-                old = self._evaluate(self._previous, state, dt)[0]
+                old = self._evaluate(self._previous, state, dt, False)[0]
                 tau_h = (1.0 - progress) * old + progress * tau_h
         V_total = float(sum(V for _, V, _ in level_storages))
         tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
         out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
-        tau = np.array(out.tau_q)
-        saturated = int(np.count_nonzero(np.abs(tau) > self.tau_max))
-        tau = np.clip(tau, -self.tau_max, self.tau_max)
-        twist = self._limit_base(np.array(out.base_velocity_command), y[2], dt)
-        if not (np.all(np.isfinite(tau)) and np.all(np.isfinite(twist))):
+        saturated = int(np.count_nonzero(np.abs(out.tau_q) > self.tau_max))
+        tau_l = np.minimum(np.maximum(out.tau_q, self._neg_tau_max), self.tau_max).tolist()  # = np.clip
+        twist = self._limit_base(out.base_velocity_command.tolist(), float(y[2]), dt)
+        # the clipped torques and the limited twist are bounded: their sum is finite unless one is NaN/Inf
+        if not math.isfinite(sum(tau_l) + sum(twist)):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
         mobile = self._storage_report("mobile_base", out.kinetic, out.potential, t, rate=out.storage_rate)
-        torques = dict(zip(self.motor_joints, tau.tolist()))
-        if not report:
-            return ControlOutput(torques, twist, (), (), mobile, {}, {}, progress, saturated)
+        torques = dict(zip(self.motor_joints, tau_l))
+        if not report:  # = ControlOutput(torques, twist, (), (), mobile, {}, {}, progress, saturated), cheaper
+            out = _new(ControlOutput)
+            out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=mobile, tool_poses={},
+                                tool_wrenches={}, transition_progress=progress, saturated=saturated)
+            return out
         return self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
 
     @staticmethod
     def _relax_new_tasks(active: _Active, state, y: np.ndarray) -> None:
+        if len(active.relaxed) == active.n_tasks:  # every task relaxed already (the usual cycle)
+            return
         for lvl in active.levels:
             for spec, task in lvl:
                 if spec.name in active.relaxed:
@@ -404,32 +415,38 @@ class WholeBodyController:
                     task.set_target(np.asarray(y)[task.idx])
                 active.relaxed.add(spec.name)
 
-    def _dead_band(self, tau_r: np.ndarray) -> np.ndarray:
+    def _dead_band(self, tau_r: np.ndarray) -> tuple[float, float, float]:
         """Continuous dead band on the base force (x, y in the world, yaw): |f| <= threshold gives 0,
         above it the excess, in the same direction (a passive, sector-bounded map)."""
         f_th, m_th = self.config.base_force_threshold
-        out = np.array(tau_r, dtype=float)
-        f = math.hypot(out[0], out[1])
-        out[:2] = 0.0 if f <= f_th else out[:2] * (1.0 - f_th / f)
-        out[2] = math.copysign(max(abs(out[2]) - m_th, 0.0), out[2])
-        return out
+        fx, fy, m = tau_r.tolist()
+        f = math.hypot(fx, fy)
+        if f <= f_th:
+            fx = fy = 0.0
+        else:
+            fx, fy = fx * (1.0 - f_th / f), fy * (1.0 - f_th / f)
+        return fx, fy, math.copysign(max(abs(m) - m_th, 0.0), m)
 
-    def _limit_base(self, v_world: np.ndarray, yaw: float, dt: float) -> tuple[float, float, float]:
+    def _limit_base(self, v_world, yaw: float, dt: float) -> tuple[float, float, float]:
+        """Base-frame twist of the world-frame command ``v_world`` (3 floats), limited in speed and in
+        the change since the last command (acceleration); scalar float arithmetic."""
         c, s = math.cos(yaw), math.sin(yaw)
-        v = np.array([c * v_world[0] + s * v_world[1], -s * v_world[0] + c * v_world[1], v_world[2]])
+        vx, vy, wz = v_world
+        v0, v1 = c * vx + s * vy, -s * vx + c * vy
         lin, ang = self.config.max_base_speed
-        speed = math.hypot(v[0], v[1])
+        speed = math.hypot(v0, v1)
         if speed > lin:
-            v[:2] *= lin / speed
-        v[2] = float(np.clip(v[2], -ang, ang))
+            v0, v1 = v0 * (lin / speed), v1 * (lin / speed)
+        v2 = min(max(wz, -ang), ang)
         a_lin, a_ang = self.config.max_base_accel
-        dv = v - self._last_cmd
-        dv_lin = math.hypot(dv[0], dv[1])
+        l0, l1, l2 = self._last_cmd
+        d0, d1 = v0 - l0, v1 - l1
+        dv_lin = math.hypot(d0, d1)
         if dv_lin > a_lin * dt:
-            dv[:2] *= a_lin * dt / dv_lin
-        dv[2] = float(np.clip(dv[2], -a_ang * dt, a_ang * dt))
-        self._last_cmd = self._last_cmd + dv
-        return tuple(float(x) for x in self._last_cmd)
+            d0, d1 = d0 * (a_lin * dt / dv_lin), d1 * (a_lin * dt / dv_lin)
+        d2 = min(max(v2 - l2, -a_ang * dt), a_ang * dt)
+        self._last_cmd = (l0 + d0, l1 + d1, l2 + d2)
+        return self._last_cmd
 
     def _report(self, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t):
         tasks, tool_poses, tool_wrenches = [], {}, {}
@@ -453,7 +470,10 @@ class WholeBodyController:
             last = self._last_storage.get(name)
             rate = 0.0 if last is None or t <= last[0] else (S - last[1]) / (t - last[0])
         self._last_storage[name] = (t, S)
-        return LevelStorageReport(name, float(S), float(rate), float(kinetic), float(potential))
+        rep = _new(LevelStorageReport)  # = LevelStorageReport(name, S, rate, kinetic, potential), without the frozen setattr
+        rep.__dict__.update(name=name, storage=float(S), storage_rate=float(rate), kinetic=float(kinetic),
+                            potential=float(potential))
+        return rep
 
     def hold(self, y: np.ndarray, y_dot: np.ndarray, damping: float) -> dict[str, float]:
         """Safe command: gravity compensation and joint damping [N m s/rad]; the base stops."""
@@ -461,7 +481,7 @@ class WholeBodyController:
         tau = np.array(state.g[N_BASE:]) - damping * np.asarray(y_dot)[N_BASE:]
         tau = np.clip(tau, -self.tau_max, self.tau_max)
         self.admittance.admittance.reset()
-        self._last_cmd = np.zeros(3)
+        self._last_cmd = (0.0, 0.0, 0.0)
         for active in (self._active, self._previous):  # on recovery, targets restart at the then current poses
             if active is not None:
                 active.relaxed.clear()

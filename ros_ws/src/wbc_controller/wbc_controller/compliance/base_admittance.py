@@ -96,6 +96,7 @@ class BaseAdmittance:
         self._m = np.asarray(params.mass)
         self._d = np.asarray(params.damping)
         self._v = np.zeros(N_BASE)
+        self._decay_dt, self._decay = None, None
         self.reset(r_dot_des)
 
     def reset(self, r_dot_des=None) -> None:
@@ -122,10 +123,16 @@ class BaseAdmittance:
         if not dt > 0:
             raise InvalidParameter("dt", f"must be > 0, got {dt}")
         a = self.acceleration(tau_r_vir, tau_r_ext)
-        f = a * self._m + self._d * self._v
-        decay = np.exp(-dt * self._d / self._m)
-        self._v = decay * self._v + (1.0 - decay) * f / self._d
+        self._advance(a, dt)
         return AdmittanceStep(base_velocity_command=readonly(self._v), r_ddot=readonly(a))
+
+    def _advance(self, a: np.ndarray, dt: float) -> None:
+        """The exact step of ``step`` for the acceleration ``a`` (5.15) of the current r_dot_des."""
+        f = a * self._m + self._d * self._v
+        if dt != self._decay_dt:  # e^{-dt/T}, once per period
+            self._decay_dt, self._decay = dt, np.exp(-dt * self._d / self._m)
+        decay = self._decay
+        self._v = decay * self._v + (1.0 - decay) * f / self._d
 
 
 def impedance_torque(J: np.ndarray, x_err: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, float]:
@@ -182,6 +189,7 @@ class AdmittanceImpedanceController:
         self.compensate = bool(compensate)
         self.gravity_compensation = bool(gravity_compensation)
         self.admittance = BaseAdmittance(params)
+        self._M_adm, self._D_adm = params.M_adm, params.D_adm
 
     def update(
         self,
@@ -202,28 +210,33 @@ class AdmittanceImpedanceController:
         damping (5.11); ``tau_r_ext`` measured base wrench (zero if the base has no sensor).
         """
         n_r = N_BASE
+        if not dt > 0:
+            raise InvalidParameter("dt", f"must be > 0, got {dt}")
         y_dot = np.asarray(y_dot, dtype=float)
         tau_imp = np.asarray(tau_imp, dtype=float)
-        tau_r_vir = tau_imp[:n_r]  # (5.12): base part of the impedance
-        r_ddot = self.admittance.acceleration(tau_r_vir, tau_r_ext)  # (5.15)
-        q_dot = y_dot[n_r:]
-        comp = np.zeros(y_dot.size - n_r)
+        tau_r_vir = readonly(tau_imp[:n_r])  # (5.12): base part of the impedance
+        adm = self.admittance
+        r_ddot = adm.acceleration(tau_r_vir, tau_r_ext)  # (5.15)
+        r_dot, q_dot = y_dot[:n_r], y_dot[n_r:]
+        comp = None
         if self.compensate:
-            comp += M[n_r:, :n_r] @ r_ddot + C[n_r:, :n_r] @ y_dot[:n_r]  # (5.14) without g_q
+            comp = M[n_r:, :n_r] @ r_ddot + C[n_r:, :n_r] @ r_dot  # (5.14) without g_q
         if self.gravity_compensation:
-            comp += np.asarray(g, dtype=float)[n_r:]
+            g_q = np.asarray(g, dtype=float)[n_r:]
+            comp = g_q.copy() if comp is None else comp + g_q
+        if comp is None:
+            comp = np.zeros(y_dot.size - n_r)
         tau_q = tau_imp[n_r:] - D_qq @ q_dot + comp  # (5.11)-(5.13)
-        kin, V = admittance_storage(self.params.M_adm, M[n_r:, n_r:], y_dot, V_imp)
-        rate = admittance_storage_rate(self.params.D_adm, D_qq, y_dot)
-        step = self.admittance.step(tau_r_vir, dt, tau_r_ext)
-        return AdmittanceControlOutput(
-            tau_r_vir=readonly(tau_r_vir),
-            tau_q=readonly(tau_q),
-            tau_comp=readonly(comp),
-            r_ddot=readonly(r_ddot),
-            storage=V,
-            kinetic=kin,
-            potential=float(V_imp),
-            storage_rate=rate,
-            base_velocity_command=step.base_velocity_command,
-        )
+        kin = 0.5 * (r_dot @ self._M_adm @ r_dot + q_dot @ M[n_r:, n_r:] @ q_dot)  # (5.21)
+        rate = -(r_dot @ self._D_adm @ r_dot + q_dot @ D_qq @ q_dot)  # (5.22), tau_ext = 0
+        adm._advance(r_ddot, dt)
+        for a in (r_ddot, comp, tau_q):
+            a.setflags(write=False)
+        out = _new(AdmittanceControlOutput)  # = AdmittanceControlOutput(...), without the frozen setattr
+        out.__dict__.update(tau_r_vir=tau_r_vir, tau_q=tau_q, tau_comp=comp, r_ddot=r_ddot, storage=float(kin + V_imp),
+                            kinetic=float(kin), potential=float(V_imp), storage_rate=float(rate),
+                            base_velocity_command=readonly(adm._v))
+        return out
+
+
+_new = object.__new__

@@ -181,7 +181,7 @@ class HierarchyResult:
     """Output of :meth:`TaskHierarchy.evaluate` (arrays read-only).
 
     tau (n,) total command (4.7) [Nm]; tau_projected (r, n) per-level N_i tau_i [Nm];
-    ratios (r,) r_i = ||tau_p_i|| / ||tau_i|| (Sec. 4.4.4; 1 where tau_i = 0);
+    ratios (r,) r_i = ||tau_p_i|| / ||tau_i|| (Sec. 4.4.4; 1 where tau_i = 0), None if not requested;
     projectors: N_i (n, n) per level if requested, else None;
     activations: for every level but the last, the effective activation of its directions
     (user activation times the singular-value transition) with which it claims null space
@@ -190,7 +190,7 @@ class HierarchyResult:
 
     tau: np.ndarray
     tau_projected: np.ndarray
-    ratios: np.ndarray
+    ratios: np.ndarray | None
     projectors: tuple[np.ndarray, ...] | None
     activations: tuple[np.ndarray, ...] = field(default=())
 
@@ -220,7 +220,7 @@ class TaskHierarchy:
         self._full_above = max(st.theta1, st.theta2) if st.theta1 > st.theta2 else np.inf
 
     # -- metric -----------------------------------------------------------------------
-    def _metric(self, n: int, M: np.ndarray | None, K: np.ndarray | None):
+    def _metric(self, n: int, M: np.ndarray | None, K: np.ndarray | None, M_factor=None):
         """Return (Jmap, tau_in, tau_out) with J~ = J @ Jmap, N tau = tau_out @ T @ tau_in @ tau."""
         c = self.projector_type.consistency
         if c == "static":
@@ -232,7 +232,10 @@ class TaskHierarchy:
         W = np.asarray(W, dtype=float)
         if W.shape != (n, n):
             raise MissingMatrixError(f"weighting matrix must be {(n, n)}, got {W.shape}")
-        L, Winv = _cholesky_and_inverse(W, "K" if c == "stiffness" else "M")
+        if M_factor is not None and c != "stiffness":  # the caller's Cholesky of M (one per cycle)
+            L, Winv = M_factor
+        else:
+            L, Winv = _cholesky_and_inverse(W, "K" if c == "stiffness" else "M")
         Linv = L.T @ Winv  # L^-1 = L^T W^-1, since W^-1 = L^-T L^-1
         if c == "acceleration":  # N = M N^s M^-1, filter with W = I (4.42)
             return None, Winv, W
@@ -300,11 +303,16 @@ class TaskHierarchy:
         levels: Sequence[HierarchyLevel],
         M: np.ndarray | None = None,
         K: np.ndarray | None = None,
+        M_factor: tuple[np.ndarray, np.ndarray] | None = None,
+        ratios: bool = True,
     ) -> HierarchyResult:
         """Project every level into the null space of the levels above and sum, (4.7).
 
         ``M`` (n, n) inertia [kg m^2] for the dynamic and acceleration types; ``K`` (n, n)
-        joint stiffness [Nm/rad] (4.45) for the stiffness type.
+        joint stiffness [Nm/rad] (4.45) for the stiffness type.  ``M_factor``: optional (L, M^-1)
+        with M = L L^T, L lower triangular, if the caller has factorized M already
+        (``RobotState.M_cholesky``, ``RobotState.M_inv``); otherwise M is factorized here.
+        ``ratios=False`` skips the diagnostic ratios (``HierarchyResult.ratios`` is None then).
         """
         if not levels:
             raise LevelSpecError("a hierarchy needs at least one level")
@@ -313,7 +321,7 @@ class TaskHierarchy:
             if lv.J.shape[1] != n:
                 raise LevelSpecError(f"level {lv.name!r} has {lv.J.shape[1]} columns, expected {n}")
         # a single level is never projected (N_1 = I): no weighting matrix needed
-        Jmap, tau_in, tau_out = self._metric(n, M, K) if len(levels) > 1 else (None, None, None)
+        Jmap, tau_in, tau_out = self._metric(n, M, K, M_factor) if len(levels) > 1 else (None, None, None)
         augmented = self.projector_type.structure == "augmented"
         accel = self.projector_type.consistency == "acceleration"
         r = len(levels)
@@ -323,10 +331,12 @@ class TaskHierarchy:
         F[0] = X[0]
         if r > 1:
             # transformed Jacobians J~ = J L^-T of all levels but the last, in one product
-            Jstack = np.vstack([lv.J for lv in levels[:-1]])
+            Jstack = np.concatenate([lv.J for lv in levels[:-1]])  # every J is (m_i, n)
             Jt_all = Jstack if Jmap is None else Jstack @ Jmap
             norms_all = np.sqrt(np.einsum("ij,ij->i", Jt_all, Jt_all))
-            offsets = np.cumsum([0] + [lv.dim for lv in levels[:-1]])
+            offsets = [0]
+            for lv in levels[:-1]:
+                offsets.append(offsets[-1] + lv.dim)
         T = None  # filter in transformed coordinates; None = identity
         projectors = [np.eye(n)] if self.compute_projectors else None
         activations = []
@@ -338,7 +348,7 @@ class TaskHierarchy:
             if augmented and T is not None:
                 Jh = Jt @ T if accel else Jt @ T.T  # projected rows (4.40) resp. (4.12)
             a_user = lv.activation
-            if a_user is None or a_user.size == 0 or a_user.min() == 1.0:  # a level may have 0 active rows
+            if a_user is None or a_user is ones(a_user.size) or a_user.min(initial=1.0) == 1.0:  # also 0 rows
                 Lf, a, Rg = self._level_block(Jh, row_norms)
                 TL = Lf if T is None else T @ Lf
                 T = (identity(n) if T is None else T) - (TL if a is None else TL * a) @ Rg
@@ -352,13 +362,16 @@ class TaskHierarchy:
                 projectors.append(self._projector(T, n, tau_in, tau_out))
         tau_p = F if tau_out is None else F @ tau_out.T
         tau = tau_p.sum(axis=0)
-        norms = np.sqrt(np.einsum("ij,ij->i", taus, taus))
-        pn = np.sqrt(np.einsum("ij,ij->i", tau_p, tau_p))
-        ratios = np.where(norms > 0.0, pn / np.where(norms > 0.0, norms, 1.0), 1.0)
+        if ratios:
+            norms = np.sqrt(np.einsum("ij,ij->i", taus, taus))
+            pn = np.sqrt(np.einsum("ij,ij->i", tau_p, tau_p))
+            ratios = _readonly(np.where(norms > 0.0, pn / np.where(norms > 0.0, norms, 1.0), 1.0))
+        else:
+            ratios = None
         return HierarchyResult(
             tau=_readonly(tau),
             tau_projected=_readonly(tau_p),
-            ratios=_readonly(ratios),
+            ratios=ratios,
             projectors=None if projectors is None else tuple(_readonly(P) for P in projectors),
             activations=tuple(activations),
         )

@@ -106,6 +106,9 @@ class RobotModel:
         self._geom_data = self.create_geometry_data()
         self._cycle = 0
         self._eye = np.eye(self.nv)
+        self._ones_2n = np.ones(2 * self.nv)
+        self._no_rows = np.zeros((0, self.nv))  # J_d of no collision pair
+        self._no_rows.setflags(write=False)
         self._ST = np.ascontiguousarray(self.S.T)
         self._strict_lower = np.tril(np.ones((self.model.nv, self.model.nv)), -1)
         # support[j, i] = 1 if Pinocchio coordinate i moves joint j: getJointJacobian(j, WORLD)
@@ -117,6 +120,12 @@ class RobotModel:
                     support[j, self.model.idx_vs[s_]] = 1.0
         support.setflags(write=False)
         self.joint_support = support
+        # (n_pairs, 2, n_pin): support columns of the parent joints of both volumes of every pair
+        self.pair_joint_support = support[self.geom_parent_joints[self.pair_geoms]]
+        self.pair_joint_support.setflags(write=False)
+        # Largest distance any self-collision task of this robot queries: RobotState computes the
+        # collision pairs once per cycle at this distance and filters it for smaller queries.
+        self.collision_query_distance = 0.0
 
     @classmethod
     def from_yaml(cls, path: str | Path) -> RobotModel:
@@ -289,6 +298,11 @@ class RobotModel:
                 W[p, model.idx_vs[k]] += lever(k, gb)
         W.setflags(write=False)
         return W
+
+    def request_collision_distance(self, d_max: float) -> None:
+        """Announce a per-cycle query ``RobotState.collision_distances(d_max)`` [m] (tasks call this at
+        construction): every state then runs one narrow phase at the largest announced distance."""
+        self.collision_query_distance = max(self.collision_query_distance, float(d_max))
 
     def create_geometry_data(self, tolerance: float = 1e-10) -> pin.GeometryData:
         """GeometryData with tight GJK/EPA tolerances [m]: spheres/capsules are exact anyway, other

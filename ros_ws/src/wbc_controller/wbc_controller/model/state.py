@@ -3,8 +3,8 @@
 One ``RobotState`` per control cycle (2.6): M(y) y_ddot + C(y, y_dot) y_dot + g(y) = tau + tau_ext,
 with C from the Christoffel symbols so that M_dot = C + C^T (2.7).  Everything is expressed in the
 generalized coordinates y of :class:`~wbc_controller.model.robot_model.RobotModel`; arrays handed
-out are read-only.  Frame Jacobians, kinematic Hessians and collision distances are computed lazily
-(first request) and cached for the cycle.
+out are read-only.  C, frame Jacobians, kinematic Hessians and collision distances are computed
+lazily (first request) and cached for the cycle.
 """
 
 from __future__ import annotations
@@ -47,6 +47,9 @@ def skew(p: np.ndarray) -> np.ndarray:
     return np.array([[0.0, -p[2], p[1]], [p[2], 0.0, -p[0]], [-p[1], p[0], 0.0]])
 
 
+_new = object.__new__
+
+
 @dataclass(frozen=True)
 class CollisionDistances:
     """Collision-model pairs with distance below the query threshold (Sec. 3.1.1).
@@ -56,7 +59,9 @@ class CollisionDistances:
         distance: (k,) signed distances d_(i,j) [m] (negative = penetration) (3.4).
         point_a, point_b: (k, 3) witness points x_i, x_j in world [m].
         direction: (k, 3) unit collision direction e from x_i to x_j (3.5).
-        n_checked: number of pairs the narrow phase evaluated (after the broad phase).
+        n_checked: number of pairs the narrow phase of this cycle evaluated (after the broad phase).
+        points: (2k, 3) the witness points interleaved, rows 2p, 2p+1 = x_i, x_j of pair p
+            (point_a, point_b are views of it); None if not given.
     """
 
     pair_index: np.ndarray
@@ -65,6 +70,15 @@ class CollisionDistances:
     point_b: np.ndarray
     direction: np.ndarray
     n_checked: int
+    points: np.ndarray | None = None
+
+
+def _collisions(pair_index, distance, points, direction, n_checked) -> CollisionDistances:
+    """``CollisionDistances`` from read-only arrays without the frozen dataclass' per-field setattr."""
+    cd = _new(CollisionDistances)
+    cd.__dict__.update(pair_index=pair_index, distance=distance, point_a=points[0::2], point_b=points[1::2],
+                       direction=direction, n_checked=n_checked, points=points)
+    return cd
 
 
 class RobotState:
@@ -77,10 +91,11 @@ class RobotState:
         C: (n, n) Christoffel Coriolis/centrifugal matrix S^T C S.
         g: (n,) gravity torques S^T g [N, Nm].
         M_inv: (n, n) inverse of M (one Cholesky per cycle, shared by every task).
+        M_cholesky: (n, n) lower Cholesky factor L of M = L L^T (the same factorization).
         data: the Pinocchio ``Data`` holding the computed kinematics (do not modify): joint
-            placements oMi, frame placements oMf, joint Jacobians J (WORLD), M, C, g of the
-            Pinocchio model.  (Not filled: nle, centroidal quantities, energies -- call the
-            Pinocchio algorithm on your own Data if you need them.)
+            placements oMi, frame placements oMf, joint Jacobians J (WORLD), M, g of the
+            Pinocchio model (C once ``C`` was read).  (Not filled: nle, centroidal quantities,
+            energies -- call the Pinocchio algorithm on your own Data if you need them.)
     """
 
     def __init__(
@@ -120,29 +135,52 @@ class RobotState:
         v.setflags(write=False)
         self.q_pin, self.v_pin = q, v
         # One pass each, all in C++ (the minimal set for what the tasks read):
-        # * computeCoriolisMatrix: placements oMi, joint Jacobians data.J (WORLD) and the
-        #   Christoffel C (2.7);
-        # * crba (WORLD convention, reuses oMi): M; the Python binding returns M symmetrized;
-        # * computeGeneralizedGravity: g;  * updateFramePlacements: oMf of every frame.
+        # * crba (WORLD convention): placements oMi, joint Jacobians data.J (WORLD) and M; the
+        #   Python binding returns M symmetrized;
+        # * computeGeneralizedGravity: g;  * updateFramePlacements: oMf of every frame;
+        # * the Christoffel C (2.7) only when read (property ``C``).
         # (computeAllTerms would add nle, centroidal terms, energies that nothing reads.)
-        pin.computeCoriolisMatrix(model, data, q, v)
         Mp = pin.crba(model, data, q, _WORLD_CONVENTION)
         gp = pin.computeGeneralizedGravity(model, data, q)
         pin.updateFramePlacements(model, data)
         ST = robot._ST
         M = ST.dot(Mp).dot(S)  # ndarray.dot: ~2x less overhead than @ for small matrices
-        C = ST.dot(data.C).dot(S)
         g = ST.dot(gp)
         # M is SPD: one Cholesky per cycle, shared by every task (3.20: "inverting the joint
-        # inertia matrix has to be done only once per sample time")
-        M_inv = eigenpy.LLT(M).solve(robot._eye)
-        for a in (M, C, g, M_inv):
-            a.setflags(write=False)
-        self.M, self.C, self.g, self.M_inv = M, C, g, M_inv
+        # inertia matrix has to be done only once per sample time") and by the hierarchy
+        self._llt = eigenpy.LLT(M)
+        M_inv = self._llt.solve(robot._eye)
+        M.setflags(write=False)
+        g.setflags(write=False)
+        M_inv.setflags(write=False)
+        self.M, self.g, self.M_inv = M, g, M_inv
+        self._C = self._L = None
         self._frame_J: dict[tuple[int, int], np.ndarray] = {}
         self._joint_J: dict[int, np.ndarray] = {}
-        self._hessians = False
         self._collisions: dict[float, CollisionDistances] = {}
+        self._collision_rows: dict[float, tuple[np.ndarray, np.ndarray]] = {}
+        self._collision_sel: dict[float, tuple[float, np.ndarray]] = {}
+
+    @property
+    def C(self) -> np.ndarray:
+        """(n, n) Christoffel Coriolis/centrifugal matrix S^T C S (2.7), computed on first read."""
+        C = self._C
+        if C is None:
+            fresh = self._cycle is None or self._cycle == self.robot._cycle
+            # computeCoriolisMatrix also rewrites oMi and J: of this state's q into its own Data
+            # (same values), never into the Data a newer state owns
+            data = self.data if fresh else self.robot.model.createData()
+            pin.computeCoriolisMatrix(self.robot.model, data, self.q_pin, self.v_pin)
+            C = self._C = _ro(self.robot._ST.dot(data.C).dot(self.robot.S))
+        return C
+
+    @property
+    def M_cholesky(self) -> np.ndarray:
+        """(n, n) lower Cholesky factor L of M = L L^T (the factorization behind ``M_inv``)."""
+        L = self._L
+        if L is None:
+            L = self._L = _ro(self._llt.matrixL())
+        return L
 
     def _check_fresh(self) -> None:
         if self._cycle is not None and self._cycle != self.robot._cycle:
@@ -229,59 +267,112 @@ class RobotState:
     def collision_distances(self, d_max: float) -> CollisionDistances:
         """All active collision pairs with d < ``d_max`` [m], with witness points (3.4, 3.5).
 
-        Volume placements are updated in C++ from the kinematics of this cycle.  Broad phase
+        One narrow phase per cycle: at the larger of ``d_max`` and the robot's announced
+        ``collision_query_distance``; smaller queries select their pairs from it (same pairs,
+        distances and points as a query of their own).  Cached per ``d_max``.
+        """
+        self._check_fresh()
+        res = self._collisions.get(d_max)
+        if res is None:
+            d_q = max(d_max, self.robot.collision_query_distance)
+            full = self._collisions.get(d_q)
+            if full is None:
+                full = self._collisions[d_q] = self._narrow_phase(d_q)
+            res = full
+            if d_q != d_max:
+                sel = np.nonzero(full.distance < d_max)[0]
+                self._collision_sel[d_max] = (d_q, sel)
+                if not sel.size:
+                    res = _empty_collisions(full.n_checked)
+                elif sel.size != full.distance.size:
+                    res = _collisions(_ro(full.pair_index[sel]), _ro(full.distance[sel]),
+                                      _ro(full.points.reshape(-1, 6)[sel].reshape(-1, 3)),
+                                      _ro(full.direction[sel]), full.n_checked)
+            self._collisions[d_max] = res
+        return res
+
+    def _narrow_phase(self, d_max: float) -> CollisionDistances:
+        """Volume placements are updated in C++ from the kinematics of this cycle.  Broad phase
         (temporal, conservative): the robot keeps every pair's last exact distance d_p and the
         bound W_p . |q - q_last| accumulated since (``RobotModel.pair_lipschitz``); only pairs with
         d_p - bound < d_max call coal's GJK distance (one C++ call each) and refresh d_p.  At
-        1 kHz this is the pairs near d0 plus the few whose bound ran out.  Cached per ``d_max``.
-        """
-        self._check_fresh()
-        cached = self._collisions.get(d_max)
-        if cached is not None:
-            return cached
+        1 kHz this is the pairs near d0 plus the few whose bound ran out."""
         robot, gd = self.robot, self.geom_data
         gm = robot.geom_model
         pin.updateGeometryPlacements(robot.model, self.data, gm, gd)
-        npairs = robot.pair_geoms.shape[0]
-        if npairs == 0:
-            res = _empty_collisions()
+        if robot.pair_geoms.shape[0] == 0:
+            return _empty_collisions()
+        cache = robot._collision_cache
+        q = self.q_pin
+        if cache.q is not None:
+            cache.bound += robot.pair_lipschitz.dot(np.abs(q - cache.q))
+        cache.q = q
+        cand = np.nonzero(cache.d - cache.bound < d_max)[0]
+        cand_l = cand.tolist()
+        if not cand_l:
+            return _empty_collisions()
+        cache.bound[cand] = 0.0
+        compute = pin.computeDistance
+        results = [compute(gm, gd, k) for k in cand_l]  # coal GJK, one C++ call per candidate
+        d_new = [r.min_distance for r in results]
+        cache.d[cand] = d_new
+        inside = [i for i, dk in enumerate(d_new) if dk < d_max]
+        if len(inside) == len(cand_l):
+            rs, dist_l, idx = results, d_new, cand
+        elif inside:
+            rs, dist_l = [results[i] for i in inside], [d_new[i] for i in inside]
+            idx = np.array([cand_l[i] for i in inside])
         else:
-            cache = robot._collision_cache
-            q = self.q_pin
-            if cache.q is not None:
-                cache.bound += robot.pair_lipschitz.dot(np.abs(q - cache.q))
-            cache.q = q
-            cand = np.nonzero(cache.d - cache.bound < d_max)[0]
-            cand_l = cand.tolist()
-            if cand_l:
-                cache.bound[cand] = 0.0
-            compute = pin.computeDistance
-            results = [compute(gm, gd, k) for k in cand_l]  # coal GJK, one C++ call per candidate
-            d_new = [r.min_distance for r in results]
-            if cand_l:
-                cache.d[cand] = d_new
-            inside = [i for i, dk in enumerate(d_new) if dk < d_max]
-            if inside:
-                rs = [results[i] for i in inside]
-                idx = [cand_l[i] for i in inside]
-                dist_l = [d_new[i] for i in inside]
-                pa_ = np.array([r.getNearestPoint1() for r in rs])
-                pb_ = np.array([r.getNearestPoint2() for r in rs])
-                diff = pb_ - pa_
-                nd = np.sqrt((diff * diff).dot(_ONES3))  # |x_j - x_i|
-                nd_l = nd.tolist()
-                if min(dist_l) > 1e-9 and min(nd_l) > 1e-12:
-                    e = diff / nd[:, None]
-                else:
-                    e = diff / np.array([n_ if n_ > 1e-12 else 1.0 for n_ in nd_l])[:, None]
-                    for r, (dk, n_) in enumerate(zip(dist_l, nd_l)):
-                        if dk <= 1e-9 or n_ <= 1e-12:  # touching/penetrating: coal's normal (from o1 to o2)
-                            e[r] = rs[r].normal
-                res = CollisionDistances(_ro(np.array(idx, dtype=int)), _ro(np.array(dist_l)), _ro(pa_), _ro(pb_), _ro(e), len(cand_l))
+            return _empty_collisions(len(cand_l))
+        pts = np.array([p for r in rs for p in (r.getNearestPoint1(), r.getNearestPoint2())])  # (2k, 3): x_i, x_j
+        diff = pts[1::2] - pts[0::2]
+        nd = np.sqrt((diff * diff).dot(_ONES3))  # |x_j - x_i|
+        if min(dist_l) > 1e-9 and nd.min() > 1e-12:
+            e = diff / nd[:, None]  # (3.5)
+        else:  # touching/penetrating pairs: coal's normal (from o1 to o2) instead of (x_j - x_i) / |.|
+            bad = [r for r, (dk, n_) in enumerate(zip(dist_l, nd.tolist())) if dk <= 1e-9 or n_ <= 1e-12]
+            nd[bad] = 1.0
+            e = diff / nd[:, None]
+            for r in bad:
+                e[r] = rs[r].normal
+        return _collisions(_ro(idx), _ro(np.array(dist_l)), _ro(pts), _ro(e), len(cand_l))
+
+    def collision_rows(self, d_max: float) -> tuple[CollisionDistances, np.ndarray, np.ndarray]:
+        """(pairs, J_d, w) of ``collision_distances(d_max)``: J_d (k, n) with d_dot = J_d y_dot, the
+        difference of the collision-direction Jacobians J_j - J_i of both witness points (3.17),
+        (3.18), and w (k,) = J_i M^-1 J_i^T + J_j M^-1 J_j^T = 1/m_i + 1/m_j (3.20).  Computed once
+        per cycle for the shared narrow phase, selected for smaller ``d_max``; read-only."""
+        cd = self.collision_distances(d_max)
+        rows = self._collision_rows.get(d_max)
+        if rows is None:
+            d_q, sel = self._collision_sel.get(d_max, (d_max, None))
+            if sel is None or not sel.size:
+                rows = self._pair_rows(cd)
             else:
-                res = _empty_collisions(len(cand_l))
-        self._collisions[d_max] = res
-        return res
+                full = self._collision_rows.get(d_q)
+                if full is None:
+                    full = self._collision_rows[d_q] = self._pair_rows(self._collisions[d_q])
+                rows = full if sel.size == full[1].size else (_ro(full[0][sel]), _ro(full[1][sel]))
+            self._collision_rows[d_max] = rows
+        return cd, rows[0], rows[1]
+
+    def _pair_rows(self, cd: CollisionDistances) -> tuple[np.ndarray, np.ndarray]:
+        robot = self.robot
+        k = cd.distance.size
+        if k == 0:
+            return robot._no_rows, _Z0
+        # Both witness points of every pair, interleaved: rows 2p, 2p+1 = x_i, x_j of pair p.
+        E = cd.direction.repeat(2, axis=0)  # (2k, 3)
+        # e^T (J_v - [p]x J_w) = (e, p x e) . (J_v, J_w): point Jacobian (3.15) projected (3.17);
+        # J of a joint = data.J (WORLD, all joints) restricted to the joint's support columns.
+        pxe = (cd.points[:, :, None] * E[:, None, :]).reshape(2 * k, 9).dot(_CROSS)  # rows p x e
+        Ce = np.concatenate((E, pxe), axis=1)  # (2k, 6)
+        mask = robot.pair_joint_support[cd.pair_index].reshape(2 * k, -1)  # support columns of each point's joint
+        Jz = (Ce.dot(self.data.J) * mask).dot(robot.S)  # (2k, n): rows J_i, J_j (3.18)
+        J = Jz[1::2] - Jz[0::2]  # (k, n): d_dot = z_j_dot - z_i_dot
+        # reflected masses m = 1 / (J_z M^-1 J_z^T) (3.20); per pair 1/m_i + 1/m_j
+        w = (Jz.dot(self.M_inv) * Jz).reshape(k, -1).dot(robot._ones_2n)
+        return _ro(J), _ro(w)
 
     def all_pair_distances(self) -> np.ndarray:
         """(n_pairs,) distance of every active pair [m] (slow: reads every result; for tests/tools)."""
@@ -293,7 +384,9 @@ class RobotState:
 _Z0I = _ro(np.zeros(0, dtype=int))
 _Z0 = _ro(np.zeros(0))
 _Z3 = _ro(np.zeros((0, 3)))
+# (9, 3): (p (x) e).reshape(9) @ _CROSS = p x e
+_CROSS = _ro(LEVI_CIVITA.transpose(1, 2, 0).reshape(9, 3).copy())
 
 
 def _empty_collisions(n_checked: int = 0) -> CollisionDistances:
-    return CollisionDistances(_Z0I, _Z0, _Z3, _Z3, _Z3, n_checked)
+    return _collisions(_Z0I, _Z0, _Z3, _Z3, n_checked)

@@ -109,6 +109,7 @@ class CartesianImpedance(Task):
         self.lo = np.concatenate([flo, tlo])
         self.hi = np.concatenate([fhi, thi])
         self._neg_k = -self.k
+        self._limited = bool(np.any(np.isfinite(self.lo)) or np.any(np.isfinite(self.hi)))  # else clip = identity
         self._half_inv_k = 0.5 / self.k
         self._damping = DiagonalStiffnessDamping(self.k, self.xi)
         self._T0 = np.eye(6)  # T = [[I, [e_p]x], [0, Jlog3]] (filled per cycle)
@@ -145,14 +146,22 @@ class CartesianImpedance(Task):
         T[3:, 3:] = pin.Jlog3(R_e)
         J = T.dot(Jl)  # (J_v + [e_p]x J_w ; Jlog3 J_w)
         x = np.concatenate((e_p, e_r))
-        f_spring = np.minimum(np.maximum(self._neg_k * x, self.lo), self.hi)  # saturated_quadratic
+        f_spring = self._neg_k * x  # saturated_quadratic: clip(-k e, lo, hi)
+        if self._limited:
+            f_spring = np.minimum(np.maximum(f_spring, self.lo), self.hi)
         V = -float(f_spring.dot(x + self._half_inv_k * f_spring))  # sum of -f e - f^2 / (2 k)
         D = self._damping(J.dot(state.M_inv).dot(J.T))  # (3.23) on Lambda = (J M^-1 J^T)^-1
         x_dot = J.dot(state.y_dot)
-        F = np.minimum(np.maximum(f_spring - D.dot(x_dot), self.lo), self.hi)
+        F = f_spring - D.dot(x_dot)
+        if self._limited:
+            F = np.minimum(np.maximum(F, self.lo), self.hi)
         tau = F.dot(J)  # J^T F
-        for a in (x, J, x_dot, F, tau, D):
-            a.setflags(write=False)
+        x.setflags(write=False)
+        J.setflags(write=False)
+        x_dot.setflags(write=False)
+        F.setflags(write=False)
+        tau.setflags(write=False)
+        D.setflags(write=False)
         er = e_r.tolist()
         return new_evaluation(
             self.name,

@@ -2,8 +2,9 @@
 
 Per cycle the collision model (capsules/spheres of the robot) is placed in C++ and the distances of
 the non-excluded pairs are computed (see ``RobotState.collision_distances``); only the pairs with
-d_(i,j) < d0 cost per-pair Python work.  For each such pair with witness points x_i, x_j and
-direction e = (x_j - x_i) / d (3.5):
+d_(i,j) < d0 cost per-pair Python work (the rows J_d and mobilities below come from
+``RobotState.collision_rows``, once per cycle for all tasks).  For each such pair with witness
+points x_i, x_j and direction e = (x_j - x_i) / d (3.5):
 
     J_i = e^T J_xi,  J_j = e^T J_xj                          (3.7), (3.18)
     m_i = 1 / (J_i M^-1 J_i^T),  m_j likewise                (3.20)
@@ -23,13 +24,9 @@ import numpy as np
 
 from ..damping import check_damping_ratio
 from ..model.robot_model import RobotModel
-from ..model.state import LEVI_CIVITA, RobotState
+from ..model.state import RobotState
 from ..readonly_arrays import ones as ones_readonly
 from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation
-
-# (9, 3): (p (x) e).reshape(9) @ _CROSS = p x e
-_CROSS = LEVI_CIVITA.transpose(1, 2, 0).reshape(9, 3).copy()
-_CROSS.setflags(write=False)
 
 
 class SelfCollisionAvoidance(Task):
@@ -56,14 +53,12 @@ class SelfCollisionAvoidance(Task):
         self.xi = check_damping_ratio(damping_ratio, f"{name}.damping_ratio")
         self.last_pair_index = np.zeros(0, dtype=int)
         n = robot.nv
-        z = [np.zeros(0), np.zeros((0, n)), np.zeros(0), np.zeros(0), np.zeros(n), np.zeros((0, 0)), np.zeros((0, 0)), np.zeros(0)]
+        z = [np.zeros(0), np.zeros((0, n)), np.zeros(0), np.zeros(0), np.zeros(n), np.zeros((0, 0)), np.zeros((0, 0))]
         for a in z:
             a.setflags(write=False)
         # no pair inside d0: a constant, read-only empty evaluation
-        self._empty = TaskEvaluation(name, z[0], z[1], z[2], z[3], z[4], 0.0, float("inf"), z[5], z[6], z[7])
-        # (n_pairs, 2, n_pin): support columns of the parent joints of both volumes of every pair
-        self._pair_support = robot.joint_support[robot.geom_parent_joints[robot.pair_geoms]]
-        self._ones_2n = np.ones(2 * n)
+        self._empty = TaskEvaluation(name, z[0], z[1], z[2], z[3], z[4], 0.0, float("inf"), z[5], z[6], ones_readonly(0))
+        robot.request_collision_distance(self.d0)  # one shared narrow phase per cycle
         self._c = self.f_max / (self.d0 * self.d0)
         self._two_xi = 2.0 * self.xi
 
@@ -73,25 +68,11 @@ class SelfCollisionAvoidance(Task):
         return [(g[a], g[b]) for a, b in self.robot.pair_geoms[np.asarray(pair_index, dtype=int)]]
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
-        cd = state.collision_distances(self.d0)
+        cd, J, w = state.collision_rows(self.d0)  # J_d = J_j - J_i (3.18), w = 1/m_i + 1/m_j (3.20)
         self.last_pair_index = cd.pair_index
         k = cd.distance.size
         if k == 0:
             return self._empty
-        robot = self.robot
-        # Both witness points of every pair, interleaved: rows 2p, 2p+1 = x_i, x_j of pair p.
-        e = cd.direction
-        E = e.repeat(2, axis=0)  # (2k, 3)
-        pts = np.concatenate((cd.point_a, cd.point_b), axis=1).reshape(2 * k, 3)
-        # e^T (J_v - [p]x J_w) = (e, p x e) . (J_v, J_w): point Jacobian (3.15) projected (3.17);
-        # J of a joint = data.J (WORLD, all joints) restricted to the joint's support columns.
-        pxe = (pts[:, :, None] * E[:, None, :]).reshape(2 * k, 9).dot(_CROSS)  # rows p x e
-        Ce = np.concatenate((E, pxe), axis=1)  # (2k, 6)
-        mask = self._pair_support[cd.pair_index].reshape(2 * k, -1)  # support columns of each point's joint
-        Jz = (Ce.dot(state.data.J) * mask).dot(robot.S)  # (2k, n): rows J_i, J_j (3.18)
-        J = Jz[1::2] - Jz[0::2]  # (k, n): d_dot = z_j_dot - z_i_dot
-        # reflected masses m = 1 / (J_z M^-1 J_z^T) (3.20); per pair mu^-1 = 1/m_i + 1/m_j
-        w = (Jz.dot(state.M_inv) * Jz).reshape(k, -1).dot(self._ones_2n)
         # (3.8), (3.10), (3.22) (as repulsive_potential; all k pairs have d < d0)
         x = cd.distance  # read-only already
         sgap = self.d0 - x
@@ -107,7 +88,7 @@ class SelfCollisionAvoidance(Task):
         F = F_sca - c * x_dot
         tau = F.dot(J)  # (3.24) = J_d^T F
         (K, D), act = diag_pair_readonly(k_loc, c), ones_readonly(k)
-        for a in (J, x_dot, F, tau):
+        for a in (x_dot, F, tau):
             a.setflags(write=False)
         xl = x.tolist()
         return new_evaluation(

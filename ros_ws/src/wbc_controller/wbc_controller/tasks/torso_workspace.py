@@ -256,7 +256,7 @@ class TorsoWorkspace(Task):
         out = []
         if self._arc_src is not self.arcs or len(self._arc_data) != len(self.arcs):  # arcs changed: refresh
             self._arc_data, self._arc_src = self._flatten_arcs(), self.arcs
-        two_pi, hypot = 2.0 * math.pi, math.hypot
+        pi, two_pi, hypot = math.pi, 2.0 * math.pi, math.hypot
         for name, cx, cz, r, lo, span, ends, sq2, sq3, sphi, phi_ref, soff in self._arc_data:
             # Arc.distance, inlined
             rx, rz = px - cx, pz - cz
@@ -271,8 +271,8 @@ class TorsoWorkspace(Task):
                     de = hypot(ex, ez)
                     if de < dist:
                         dist, gx, gz = de, ex / max(de, 1e-12), ez / max(de, 1e-12)
-            # Arc.side, inlined
-            if sq2 * q2 + sq3 * q3 + sphi * _wrap(phi - phi_ref) + soff >= 0.0:
+            # Arc.side, inlined (with _wrap)
+            if sq2 * q2 + sq3 * q3 + sphi * ((phi - phi_ref + pi) % two_pi - pi) + soff >= 0.0:
                 out.append((name, dist, (gx, gz)))
             else:
                 out.append((name, -dist, (-gx, -gz)))
