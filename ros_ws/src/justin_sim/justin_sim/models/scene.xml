@@ -102,7 +102,9 @@
       <freejoint name="wiper_free"/>
       <site name="wiper_grasp" size="0.01"/>
       <geom name="wiper_handle" type="capsule" size="0.015 0.15" pos="0 0 0.10" mass="0.15" rgba="0.2 0.6 0.2 1"/>
-      <geom name="wiper_blade" type="box" size="0.015 0.15 0.01" pos="0 0 0.26" mass="0.08" rgba="0.1 0.1 0.1 1"/>
+      <!-- rubber blade: a compliant contact (time constant 40 ms instead of the objects' 5 ms); a rigid blade
+           chattered on the pane while wiping (pressing force 0..46 N for a commanded 10 N) -->
+      <geom name="wiper_blade" type="box" size="0.015 0.15 0.01" pos="0 0 0.26" mass="0.08" rgba="0.1 0.1 0.1 1" solref="0.04 1"/>
       <site name="wiper_tcp" pos="0 0 0.27" quat="0.7071068 0 -0.7071068 0" size="0.01"/>
     </body>
 
