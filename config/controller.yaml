@@ -20,6 +20,8 @@ wbc_controller:
     transition_time: 0.5                       # [s]
     base_force_threshold: [15.0, 12.0]         # base moves only above this force [N, N m] (Sec. 6.2 #3)
     formulation: projector_stack               # projector_stack (Ch. 4) | multi_level (Sec. 5.2)
+    platform_singularity: true                 # keep the ICR off the steering axes, legs give way (Sec. 3.2)
+    platform_field: [0.2, 2.0]                 # d0 [m], F_max [N] of the ICR field (3.8)-(3.10)
     control_period: 0.001                      # [s]
     state_timeout: 0.05                        # watchdog [s wall]
     hold_damping: 5.0                          # [N m s/rad]

@@ -9,6 +9,7 @@ import numpy as np
 import pinocchio as pin
 import pytest
 from wbc_controller.hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
+from wbc_controller.model import ConfigError
 from wbc_controller.trajectory import CartesianTrajectory, TrajectoryError, TrajectoryPoint
 from wbc_controller.whole_body import ControllerConfig, WholeBodyController
 
@@ -180,3 +181,29 @@ def test_every_task_type_builds_from_the_defaults_of_the_schema():
     built = {spec.name: task for level in ctl._active.levels for spec, task in level}
     assert built.keys() == {t["name"] for t in tasks}
     assert built["t_torso_workspace"].f_load == TASK_TYPES["torso_workspace"]["params"]["load_force"] == 470.0
+
+
+def test_platform_singularity_shaping_passes_a_translation_through_and_commands_the_legs():
+    """With platform_singularity the base command goes through the Fig. 3.10 shaper: a base driven
+    straight by a Cartesian step (ICR at infinity) gets exactly the unshaped command; the four legs
+    get their locked length."""
+    robot_yaml = ROOT / "config" / "robots" / "justin.yaml"
+    spec = load_hierarchy(DEFAULT)
+    plain = WholeBodyController(ControllerConfig(robot_yaml=robot_yaml), spec)
+    shaped = WholeBodyController(ControllerConfig(robot_yaml=robot_yaml, platform_singularity=True), spec)
+    y = plain.robot.neutral()
+    y_dot = np.zeros_like(y)
+    for ctl in (plain, shaped):
+        ctl.compute(y, y_dot, 0.0, 0.001)
+        task = ctl.cartesian_tasks()["right_tcp"]
+        task.set_target(pin.SE3(task.target.rotation, task.target.translation + np.array([0.3, 0.0, 0.0])))
+    moved = 0.0
+    for k in range(1, 300):
+        a, b = plain.compute(y, y_dot, 0.001 * k, 0.001), shaped.compute(y, y_dot, 0.001 * k, 0.001)
+        assert b.base_twist == pytest.approx(a.base_twist, abs=1e-12)
+        moved = max(moved, abs(a.base_twist[0]))
+    assert moved > 1e-3  # the step really drives the base
+    assert b.leg_lengths == {f"leg_{w}_length": 0.075 for w in ("fl", "rl", "rr", "fr")}
+    assert a.leg_lengths == {} and not shaped.platform_motion.command.active
+    with pytest.raises(ConfigError, match="platform_field"):
+        ControllerConfig(robot_yaml=robot_yaml, platform_field=(0.0, 2.0))

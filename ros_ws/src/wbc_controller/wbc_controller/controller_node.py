@@ -8,7 +8,8 @@ state (joint states and odometry with the same stamp) with
 Publishes every ``publish_decimation``-th cycle /storage_functions (wbc_msgs/StorageFunctions),
 /hierarchy_state (wbc_msgs/HierarchyState), /wbc/tcp_pose/<task> (PoseStamped) and
 /wbc/tcp_wrench/<task> (WrenchStamped, commanded, tool frame), /wbc/icr (PointStamped, ICR of the
-commanded base twist in the base frame, when finite); every ``marker_decimation``-th cycle
+commanded base twist in the base frame, when finite), with ``platform_singularity`` also
+/leg_length_command (sensor_msgs/JointState: leg joint names + position [m], Sec. 3.2); every ``marker_decimation``-th cycle
 /wbc/collision_markers (visualization_msgs/MarkerArray: volumes and close pairs); /diagnostics at 4 Hz.
 Subscribes /cartesian_trajectory (wbc_msgs/CartesianTrajectory). Services /set_hierarchy
 (wbc_msgs/SetHierarchy) and /emergency_stop (std_srvs/SetBool: true holds, false releases).
@@ -68,6 +69,8 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     "transition_time": (0.5, "hierarchy switch duration when a request gives none [s]"),
     "base_force_threshold": ([0.0, 0.0], "dead band on the base force before the admittance [N, N m]"),
     "formulation": ("projector_stack", "projector_stack (Ch. 4) or multi_level (Sec. 5.2, storages (5.64))"),
+    "platform_singularity": (False, "keep the ICR off the steering axes (Sec. 3.2, Fig. 3.10); legs on /leg_length_command"),
+    "platform_field": ([0.2, 2.0], "ICR repulsion field (3.8)-(3.10): d0 [m], F_max [N]"),
     "control_period": (0.001, "cycle period used by the admittance and the rates [s]"),
     "state_timeout": (0.05, "watchdog: wall time without a new state before holding [s]"),
     "hold_damping": (5.0, "joint damping of the hold command [N m s/rad]"),
@@ -148,6 +151,8 @@ class ControllerNode(Node):
             transition_time=float(p["transition_time"]),
             base_force_threshold=tuple(float(v) for v in p["base_force_threshold"]),
             formulation=str(p["formulation"]),
+            platform_singularity=bool(p["platform_singularity"]),
+            platform_field=tuple(float(v) for v in p["platform_field"]),
         )
         self.ctl = WholeBodyController(config, load_hierarchy(_resolve(p["hierarchy_file"])))
         self.dt = float(p["control_period"])
@@ -177,6 +182,7 @@ class ControllerNode(Node):
         self.pub_hier = self.create_publisher(HierarchyState, "/hierarchy_state", 10)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.pub_icr = self.create_publisher(PointStamped, "/wbc/icr", 10)
+        self.pub_legs = self.create_publisher(JointState, "/leg_length_command", 10) if config.platform_singularity else None
         self.pub_markers = self.create_publisher(MarkerArray, "/wbc/collision_markers", 1)
         self._tcp_pubs: dict[str, tuple] = {}
         self.create_subscription(JointState, "/joint_states", self._on_joint_states, 10)
@@ -308,6 +314,10 @@ class ControllerNode(Node):
         return self._tcp_pubs[task]
 
     def _publish_state(self, stamp: Time, out) -> None:
+        if self.pub_legs is not None and out.leg_lengths:
+            legs = JointState(name=list(out.leg_lengths), position=list(out.leg_lengths.values()))
+            legs.header.stamp = stamp
+            self.pub_legs.publish(legs)
         sf = StorageFunctions(hierarchy=self.ctl.spec.name)
         sf.header.stamp = stamp
         for lvl in out.levels:

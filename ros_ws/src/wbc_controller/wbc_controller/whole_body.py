@@ -35,12 +35,14 @@ from .hierarchy import HierarchyLevel, TaskHierarchy
 from .hierarchy.transition import TimedTransition
 from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
 from .model import ConfigError, RobotModel
+from .platform_motion import PlatformMotion, PlatformShaper
 from .readonly_arrays import ones
 from .tasks import (
     CartesianImpedance,
     EndStops,
     JointImpedance,
     Manipulability,
+    PlatformSingularityAvoidance,
     SelfCollisionAvoidance,
     TorsoWorkspace,
 )
@@ -84,6 +86,10 @@ class ControllerConfig:
             window wiper's +10 N) drives the admittance for ever and the base creeps into the surface.
         formulation: ``projector_stack`` (Ch. 4 projectors, :data:`NODE_PROJECTORS`) or
             ``multi_level`` (the provably stable controller of Sec. 5.2, (5.58)-(5.60)).
+        platform_singularity: shape the admittance's base command with the platform singularity
+            avoidance (Sec. 3.2, Fig. 3.10: the ICR is kept off the steering axes, the legs give
+            way); needs the robot YAML's ``platform`` section and locked ``leg_<wheel>_length`` joints.
+        platform_field: (d0 [m], F_max [N]) of the ICR repulsion field (3.8)-(3.10).
     """
 
     robot_yaml: Path
@@ -98,11 +104,13 @@ class ControllerConfig:
     transition_time: float = 0.5
     base_force_threshold: tuple[float, float] = (0.0, 0.0)
     formulation: str = "projector_stack"
+    platform_singularity: bool = False
+    platform_field: tuple[float, float] = (0.2, 2.0)
 
     def __post_init__(self) -> None:
         if self.formulation not in FORMULATIONS:
             raise ConfigError("formulation", f"{self.formulation!r}; valid: {list(FORMULATIONS)}")
-        for key in ("admittance_mass", "admittance_damping", "max_base_speed", "max_base_accel"):
+        for key in ("admittance_mass", "admittance_damping", "max_base_speed", "max_base_accel", "platform_field"):
             vals = getattr(self, key)
             if not all(isinstance(v, (int, float)) and math.isfinite(v) and v > 0 for v in vals):
                 raise ConfigError(key, f"all values must be finite and > 0, got {vals}")
@@ -152,6 +160,7 @@ class ControlOutput:
     tool_wrenches: dict[str, np.ndarray]  # Cartesian task name -> commanded (6,) in the tool frame
     transition_progress: float
     saturated: int  # number of saturated torques
+    leg_lengths: dict[str, float] = field(default_factory=dict)  # leg joint -> length command [m] (platform_singularity)
 
 
 @dataclass
@@ -192,6 +201,8 @@ class WholeBodyController:
         self._trajectories: dict[str, CartesianTrajectory] = {}
         self._last_storage: dict[str, tuple[float, float]] = {}  # name -> (t, S) of the last report
         self._last_cmd = (0.0, 0.0, 0.0)
+        self.platform = self._platform_shaper() if config.platform_singularity else None
+        self.platform_motion: PlatformMotion | None = None  # the last cycle's (ICR, field, legs)
 
     # ------------------------------------------------------------------ hierarchy
     @property
@@ -277,6 +288,19 @@ class WholeBodyController:
             raise HierarchySpecError("task", f"{task!r} is not a Cartesian task of the running hierarchy; "
                                      f"valid: {sorted(self.cartesian_tasks())}")
         self._trajectories[task] = trajectory
+
+    def _platform_shaper(self) -> PlatformShaper:
+        """The platform singularity avoidance on the robot YAML's wheels, legs at their locked length."""
+        wheels = self.robot.config.platform.wheels if self.robot.config.platform else ()
+        if not wheels:
+            raise ConfigError("platform_singularity", "the robot YAML has no platform wheels")
+        self._leg_joints = tuple(f"leg_{w.name}_length" for w in wheels)
+        lengths = {self.robot.config.locked_joints.get(j) for j in self._leg_joints}
+        if None in lengths or len(lengths) != 1:
+            raise ConfigError("platform_singularity", f"locked_joints must give one length for {list(self._leg_joints)}")
+        d0, f_max = self.config.platform_field
+        sap = PlatformSingularityAvoidance.from_robot(self.robot, d0=d0, f_max=f_max)
+        return PlatformShaper(sap, lengths.pop())
 
     # ------------------------------------------------------------------ cycle
     def generalized(self, positions: dict[str, float], velocities: dict[str, float],
@@ -388,7 +412,13 @@ class WholeBodyController:
         out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
         saturated = int(np.count_nonzero(np.abs(out.tau_q) > self.tau_max))
         tau_l = np.minimum(np.maximum(out.tau_q, self._neg_tau_max), self.tau_max).tolist()  # = np.clip
-        twist = self._limit_base(out.base_velocity_command.tolist(), float(y[2]), dt)
+        v_base = out.base_velocity_command.tolist()
+        legs = {}
+        if self.platform is not None:  # Fig. 3.10: keep the ICR off the steering axes
+            self.platform_motion = self.platform.step(v_base, y[:N_BASE], dt)
+            v_base = self.platform_motion.twist_world
+            legs = dict(zip(self._leg_joints, self.platform_motion.leg_lengths.tolist()))
+        twist = self._limit_base(v_base, float(y[2]), dt)
         # the clipped torques and the limited twist are bounded: their sum is finite unless one is NaN/Inf
         if not math.isfinite(sum(tau_l) + sum(twist)):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
@@ -397,9 +427,11 @@ class WholeBodyController:
         if not report:  # = ControlOutput(torques, twist, (), (), mobile, {}, {}, progress, saturated), cheaper
             out = _new(ControlOutput)
             out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=mobile, tool_poses={},
-                                tool_wrenches={}, transition_progress=progress, saturated=saturated)
+                                tool_wrenches={}, transition_progress=progress, saturated=saturated, leg_lengths=legs)
             return out
-        return self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
+        out = self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
+        out.leg_lengths.update(legs)
+        return out
 
     @staticmethod
     def _relax_new_tasks(active: _Active, state, y: np.ndarray) -> None:
@@ -482,6 +514,8 @@ class WholeBodyController:
         tau = np.clip(tau, -self.tau_max, self.tau_max)
         self.admittance.admittance.reset()
         self._last_cmd = (0.0, 0.0, 0.0)
+        if self.platform is not None:  # restart from the pose where the base stopped
+            self.platform.reset(y[:N_BASE])
         for active in (self._active, self._previous):  # on recovery, targets restart at the then current poses
             if active is not None:
                 active.relaxed.clear()
