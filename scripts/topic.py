@@ -100,37 +100,58 @@ def _spin(node, seconds: float) -> None:
         rclpy.spin_once(node, timeout_sec=min(0.05, max(0.0, end - time.monotonic())))
 
 
+def _discover(node, settle: float) -> list[tuple[str, list[str]]]:
+    """Topics seen once discovery has settled: no new topic for ``settle`` seconds (at most 3x that).
+
+    A fixed wait misses participants on a loaded machine; DDS discovery has no "done" event.
+    """
+    start = last_change = time.monotonic()
+    seen: list[tuple[str, list[str]]] = []
+    while time.monotonic() - last_change < settle and time.monotonic() - start < 3.0 * settle:
+        _spin(node, 0.1)
+        now = [(n, t) for n, t in node.get_topic_names_and_types() if not n.startswith("/rosout")]
+        if len(now) > len(seen):
+            seen, last_change = now, time.monotonic()
+    return seen
+
+
+def _rate(stamps: list[float]) -> float:
+    """Mean rate over the arrivals seen, like `ros2 topic hz`: matching may take part of the window."""
+    return (len(stamps) - 1) / (stamps[-1] - stamps[0]) if len(stamps) > 1 and stamps[-1] > stamps[0] else 0.0
+
+
 def cmd_list(args) -> int:
     node = _node()
-    _spin(node, 1.0)  # discovery
-    topics = [(n, t) for n, t in node.get_topic_names_and_types() if not n.startswith("/rosout")]
-    counts = {n: 0 for n, _ in topics}
+    topics = _discover(node, args.discovery)
+    stamps: dict[str, list[float]] = {n: [] for n, _ in topics}
     subs = []
     for name, types in topics:
         try:
             cls = message_class(types[0])
         except TopicToolError:
             continue
-        subs.append(node.create_subscription(cls, name, lambda _m, n=name: counts.__setitem__(n, counts[n] + 1),
+        subs.append(node.create_subscription(cls, name, lambda _m, n=name: stamps[n].append(time.monotonic()),
                                              10, raw=True))
     _spin(node, args.window)
     print(f"{'topic':<36} {'type':<40} {'pubs':>4} {'rate [Hz]':>10}")
     for name, types in sorted(topics):
-        print(f"{name:<36} {types[0]:<40} {node.count_publishers(name):>4} {counts[name] / args.window:>10.1f}")
+        print(f"{name:<36} {types[0]:<40} {node.count_publishers(name):>4} {_rate(stamps[name]):>10.1f}")
     return 0
 
 
 def cmd_echo(args) -> int:
     node = _node()
-    _spin(node, 0.5)
-    types = dict(node.get_topic_names_and_types()).get(args.topic)
+    end = time.monotonic() + args.timeout
+    types = None
+    while not types and time.monotonic() < end:  # like `ros2 topic echo`: wait for the topic to appear
+        _spin(node, 0.1)
+        types = dict(node.get_topic_names_and_types()).get(args.topic)
     if not types:
         print(f"topic {args.topic} has no publisher (yet); known: "
               f"{sorted(n for n, _ in node.get_topic_names_and_types())}", file=sys.stderr)
         return 1
     got = []
     node.create_subscription(message_class(types[0]), args.topic, got.append, 10)
-    end = time.monotonic() + args.timeout
     shown = 0
     while (args.count == 0 or shown < args.count) and time.monotonic() < end:
         _spin(node, 0.05)
@@ -163,10 +184,13 @@ def main(argv: list[str] | None = None) -> int:
     sub = parser.add_subparsers(dest="command", required=True)
     p_list = sub.add_parser("list", help="topics with types, publisher counts and rates")
     p_list.add_argument("--window", type=float, default=2.0, help="rate measurement window [s]")
+    p_list.add_argument("--discovery", type=float, default=3.5,
+                        help="discovery ends when no new topic appeared for this long [s]; Fast DDS "
+                             "re-announces participants every 3 s, so 3.5 s sees all of them")
     p_echo = sub.add_parser("echo", help="print messages as YAML")
     p_echo.add_argument("topic")
     p_echo.add_argument("--count", type=int, default=0, help="stop after N messages (0: until --timeout)")
-    p_echo.add_argument("--timeout", type=float, default=3600.0, help="[s]")
+    p_echo.add_argument("--timeout", type=float, default=3600.0, help="give up after this long, also while waiting for the topic to appear [s]")
     p_pub = sub.add_parser("pub", help="publish a message given as YAML")
     p_pub.add_argument("topic")
     p_pub.add_argument("type", help="e.g. geometry_msgs/msg/TwistStamped")

@@ -48,14 +48,16 @@ def test_echo_prints_yaml_and_list_shows_type_and_rate(launch, graph):
     msg.twist.linear.x, msg.header.frame_id = 0.25, "base_link"
     echo = launch(TOOL, "echo", "/tool_test/twist", "--count", "1", "--timeout", "30")
     lister = launch(TOOL, "list", "--window", "2")
-    end = time.monotonic() + 40.0
+    end = time.monotonic() + 45.0
     while (echo.running or lister.running) and time.monotonic() < end:
         pub.publish(msg)  # ~20 Hz
         graph.spin_for(0.05)
     assert not echo.running and echo.proc.returncode == 0, echo.output()
     doc = yaml.safe_load(echo.output().split("---")[0])
     assert doc["twist"]["linear"]["x"] == 0.25 and doc["header"]["frame_id"] == "base_link"
-    line = next(ln for ln in lister.output().splitlines() if ln.startswith("/tool_test/twist"))
+    lines = [ln for ln in lister.output().splitlines() if ln.startswith("/tool_test/twist")]
+    assert len(lines) == 1, lister.output()
+    line = lines[0]
     _topic, msgtype, pubs, rate = line.split()
     assert msgtype == "geometry_msgs/msg/TwistStamped" and int(pubs) >= 1
     assert 8.0 < float(rate) < 25.0  # published at ~20 Hz (spinning overhead slows it)
