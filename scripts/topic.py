@@ -190,7 +190,7 @@ def main(argv: list[str] | None = None) -> int:
     p_echo = sub.add_parser("echo", help="print messages as YAML")
     p_echo.add_argument("topic")
     p_echo.add_argument("--count", type=int, default=0, help="stop after N messages (0: until --timeout)")
-    p_echo.add_argument("--timeout", type=float, default=3600.0, 
+    p_echo.add_argument("--timeout", type=float, default=3600.0,
                         help="give up after this long, also while waiting for the topic to appear [s]")
     p_pub = sub.add_parser("pub", help="publish a message given as YAML")
     p_pub.add_argument("topic")
