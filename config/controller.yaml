@@ -4,6 +4,7 @@ wbc_controller:
   ros__parameters:
     robot_yaml: config/robots/justin.yaml                   # relative to the working directory
     hierarchy_file: config/hierarchies/justin_default.yaml  # Fig. 6.3
+    environment_file: config/environment.yaml               # obstacles of the platform collision avoidance
     admittance_mass: [150.0, 150.0, 30.0]      # M_adm (5.1) [kg, kg, kg m^2]
     admittance_damping: [600.0, 600.0, 120.0]  # D_adm (5.1) [kg/s, kg/s, kg m^2/s]
     coupling_compensation: true                # (5.14)

@@ -8,6 +8,8 @@ levels:
     tasks:
       - {name: self_collision_strong, type: self_collision, damping_ratio: [1.0],
          parameters: {d0: 0.06, f_max: 100.0}}
+      - {name: platform_collision_strong, type: platform_collision, damping_ratio: [1.0],
+         parameters: {d0: 0.08, f_max: 400.0}}   # obstacles: the controller's environment_file
       - {name: right_tcp, type: cartesian_impedance, frame: right_tcp,
          stiffness: [500, 500, 500, 50, 50, 50], damping_ratio: [0.7]}
       - {name: left_tcp, type: cartesian_impedance, frame: left_tcp,
@@ -16,6 +18,8 @@ levels:
     tasks:
       - {name: self_collision_soft, type: self_collision, damping_ratio: [1.0],
          parameters: {d0: 0.15, f_max: 25.0}}
+      - {name: platform_collision_soft, type: platform_collision, damping_ratio: [1.0],
+         parameters: {d0: 0.25, f_max: 60.0}}
   - name: constraints_and_optimization   # singularities, end stops, torso workspace and posture
     tasks:
       - {name: right_arm_singularity, type: manipulability, frame: right_tcp,

@@ -45,6 +45,7 @@ robot:
     torso_1: [-2.443461, 3.490659]
   collision:
     geom_prefix: col_
+    platform_volumes: [col_base*]        # the base and its wheels: kept off obstacles (Fig. 6.3)
     # Pairs that touch by design or cannot collide (neighbouring links of a chain, the base
     # volumes among themselves).  fnmatch patterns; both orders are excluded.
     exclude_pairs:

@@ -44,6 +44,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from wbc_msgs.msg import CartesianTrajectory, HierarchyState, LevelStorage, StorageFunctions, TaskState
 from wbc_msgs.srv import SetHierarchy
 
+from .environment import load_environment
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
 from .model import ConfigError
 from .tasks import icr
@@ -57,6 +58,7 @@ _ROOT = os.environ.get("WBC_ROOT", ".")
 PARAMETERS: dict[str, tuple[object, str]] = {
     "robot_yaml": (f"{_ROOT}/config/robots/justin.yaml", "robot description (model file + YAML)"),
     "hierarchy_file": (f"{_ROOT}/config/hierarchies/justin_default.yaml", "hierarchy at start-up"),
+    "environment_file": (f"{_ROOT}/config/environment.yaml", "obstacles of the platform_collision tasks ('' = none)"),
     "admittance_mass": ([150.0, 150.0, 30.0], "M_adm diagonal (5.1) [kg, kg, kg m^2]"),
     "admittance_damping": ([600.0, 600.0, 120.0], "D_adm diagonal (5.1) [kg/s, kg/s, kg m^2/s]"),
     "coupling_compensation": (True, "add M_qr r_ddot + C_qr r_dot (5.14)"),
@@ -153,6 +155,7 @@ class ControllerNode(Node):
             formulation=str(p["formulation"]),
             platform_singularity=bool(p["platform_singularity"]),
             platform_field=tuple(float(v) for v in p["platform_field"]),
+            obstacles=load_environment(_resolve(p["environment_file"])) if p["environment_file"] else (),
         )
         self.ctl = WholeBodyController(config, load_hierarchy(_resolve(p["hierarchy_file"])))
         self.dt = float(p["control_period"])

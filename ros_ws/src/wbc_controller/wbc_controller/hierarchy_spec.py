@@ -35,6 +35,7 @@ TASK_TYPES: dict[str, dict] = {
     "end_stops": {"params": {"margin": 0.1}, "frame": False, "stiffness": (0, 1), "limits": (0,)},
     "manipulability": {"params": {"threshold": 0.05, "gain": 50.0}, "frame": True, "stiffness": (0,), "limits": (0,)},
     "self_collision": {"params": {"d0": 0.15, "f_max": 25.0}, "frame": False, "stiffness": (0,), "limits": (0,)},
+    "platform_collision": {"params": {"d0": 0.2, "f_max": 100.0}, "frame": False, "stiffness": (0,), "limits": (0,)},
     "torso_workspace": {
         "params": {"d0": 0.1, "f_max": 50.0, "load_force": 470.0, "load_angle": 1.5707963267948966,
                    "tau2_limit": 140.0, "tau3_limit": 140.0},

@@ -31,6 +31,7 @@ import numpy as np
 import pinocchio as pin
 
 from .compliance import AdmittanceImpedanceController, AdmittanceParams, LevelInput, MultiLevelComplianceController
+from .environment import Obstacle
 from .hierarchy import HierarchyLevel, TaskHierarchy
 from .hierarchy.transition import TimedTransition
 from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
@@ -42,6 +43,7 @@ from .tasks import (
     EndStops,
     JointImpedance,
     Manipulability,
+    PlatformCollisionAvoidance,
     PlatformSingularityAvoidance,
     SelfCollisionAvoidance,
     TorsoWorkspace,
@@ -90,6 +92,7 @@ class ControllerConfig:
             avoidance (Sec. 3.2, Fig. 3.10: the ICR is kept off the steering axes, the legs give
             way); needs the robot YAML's ``platform`` section and locked ``leg_<wheel>_length`` joints.
         platform_field: (d0 [m], F_max [N]) of the ICR repulsion field (3.8)-(3.10).
+        obstacles: the world model of the ``platform_collision`` tasks (:mod:`.environment`).
     """
 
     robot_yaml: Path
@@ -106,6 +109,7 @@ class ControllerConfig:
     formulation: str = "projector_stack"
     platform_singularity: bool = False
     platform_field: tuple[float, float] = (0.2, 2.0)
+    obstacles: tuple[Obstacle, ...] = ()
 
     def __post_init__(self) -> None:
         if self.formulation not in FORMULATIONS:
@@ -263,6 +267,9 @@ class WholeBodyController:
         if t.type == "self_collision":
             return SelfCollisionAvoidance(r, p.get("d0", 0.15), p.get("f_max", 25.0), xi if t.damping_ratio else 1.0,
                                           name=t.name)
+        if t.type == "platform_collision":
+            return PlatformCollisionAvoidance(r, self.config.obstacles, p.get("d0", 0.2), p.get("f_max", 100.0),
+                                              xi if t.damping_ratio else 1.0, name=t.name)
         if t.type == "torso_workspace":
             lim2, lim3 = p.get("tau2_limit", 140.0), p.get("tau3_limit", 140.0)
             return TorsoWorkspace(r, p.get("d0", 0.1), p.get("f_max", 50.0), xi if t.damping_ratio else 0.3,

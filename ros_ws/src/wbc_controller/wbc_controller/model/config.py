@@ -20,6 +20,7 @@ angles [rad]; see ``config/robots/justin.yaml`` for a complete example)::
       collision:
         geom_prefix: col_                # collision volumes = geoms whose name starts with this
         exclude_pairs: [[col_a*, col_b*], ...]       # fnmatch patterns, both orders excluded
+        platform_volumes: [col_base*]    # the mobile base (platform collision avoidance), optional
       torso:                             # optional: tendon-coupled torso workspace (Sec. 3.3)
         joints: [torso_2, torso_3]       # q_t2, q_t3
         lengths: [0.3, 0.3]              # l_t2, l_t3 (3.42)
@@ -74,10 +75,11 @@ class CouplingConfig:
 
 @dataclass(frozen=True)
 class CollisionConfig:
-    """Collision volumes and the excluded pairs (fnmatch patterns on geometry names)."""
+    """Collision volumes, the excluded pairs and the platform's volumes (fnmatch patterns on geometry names)."""
 
     geom_prefix: str = "col_"
     exclude_pairs: tuple[tuple[str, str], ...] = ()
+    platform_volumes: tuple[str, ...] = ()  # the mobile base's volumes, for the platform collision avoidance
 
 
 @dataclass(frozen=True)
@@ -238,13 +240,17 @@ def _parse_coupling(d: Any, i: int) -> CouplingConfig:
 
 
 def _parse_collision(d: Any) -> CollisionConfig:
-    _check_keys("robot.collision", d, ("geom_prefix", "exclude_pairs"))
+    _check_keys("robot.collision", d, ("geom_prefix", "exclude_pairs", "platform_volumes"))
     pairs = []
     for i, p in enumerate(d.get("exclude_pairs", []) or []):
         if not isinstance(p, (list, tuple)) or len(p) != 2 or not all(isinstance(s, str) for s in p):
             raise ConfigError(f"robot.collision.exclude_pairs[{i}]", f"expected [pattern, pattern], got {p!r}")
         pairs.append((p[0], p[1]))
-    return CollisionConfig(geom_prefix=str(d.get("geom_prefix", "col_")), exclude_pairs=tuple(pairs))
+    volumes = d.get("platform_volumes", []) or []
+    if not isinstance(volumes, (list, tuple)) or not all(isinstance(v, str) and v for v in volumes):
+        raise ConfigError("robot.collision.platform_volumes", f"expected a list of patterns, got {volumes!r}")
+    return CollisionConfig(geom_prefix=str(d.get("geom_prefix", "col_")), exclude_pairs=tuple(pairs),
+                           platform_volumes=tuple(volumes))
 
 
 def _parse_torso(d: Any) -> TorsoConfig:

@@ -1,0 +1,128 @@
+"""Platform collision avoidance (Fig. 6.3, Sec. 6.2): the mobile base is repelled from static obstacles.
+
+The same repulsive field as the self-collision avoidance (Sec. 3.1), between every volume of the
+platform (robot YAML ``collision.platform_volumes``) and every obstacle of the controller's world
+model (:mod:`..environment`, boxes in the odometry frame). Per cycle the volumes are placed and all
+platform-obstacle distances computed in one Pinocchio/coal C++ call; each pair with witness points
+x_i (platform) and x_j (obstacle, at rest) and e = (x_j - x_i) / d inside d0 gives one row:
+
+    J_d = -e^T J_xi          d_dot = J_d y_dot  (the obstacle does not move)       (3.7), (3.18)
+    m = 1 / (J_d M^-1 J_d^T)                                                       (3.20)
+    V = F_max / (3 d0^2) (d0 - d)^3,  F_sca = F_max / d0^2 (d - d0)^2               (3.8), (3.10)
+    F = F_sca - c d_dot,  c = 2 xi sqrt(k m),  k = dF_sca/dd-stiffness              (3.22), (3.23)
+    tau = J_d^T F                                                                  (3.24)
+
+The platform volumes are rigid on the base, so tau acts on the base coordinates only and reaches the
+wheels through the admittance (Ch. 5). Rows change per cycle like the self-collision's; ``activation``
+is 1 for every reported pair.
+"""
+
+from __future__ import annotations
+
+import fnmatch
+
+import coal
+import numpy as np
+import pinocchio as pin
+
+from ..damping import check_damping_ratio
+from ..environment import Obstacle
+from ..model.errors import ConfigError, GeometryNotFound
+from ..model.robot_model import RobotModel
+from ..model.state import RobotState
+from ..readonly_arrays import ones as ones_readonly
+from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation
+
+
+class PlatformCollisionAvoidance(Task):
+    """Repulsive potentials between the platform's volumes and static obstacles closer than ``d0``.
+
+    Args:
+        obstacles: the world model (may be empty: the task then never acts).
+        d0: activation distance [m]; f_max: force at contact d = 0 [N]; damping_ratio: xi [-].
+    """
+
+    def __init__(
+        self,
+        robot: RobotModel,
+        obstacles: tuple[Obstacle, ...],
+        d0: float = 0.2,
+        f_max: float = 100.0,
+        damping_ratio: float = 1.0,
+        name: str = "platform_collision",
+    ) -> None:
+        self.name = name
+        self.robot = robot
+        self.d0 = check_positive(d0, f"{name}.d0")
+        self.f_max = check_positive(f_max, f"{name}.f_max")
+        self.xi = check_damping_ratio(damping_ratio, f"{name}.damping_ratio")
+        patterns = robot.config.collision.platform_volumes
+        if not patterns:
+            raise ConfigError(f"{name}", "the robot YAML names no collision.platform_volumes")
+        src = robot.geom_model
+        names = [src.geometryObjects[i].name for i in range(src.ngeoms)]
+        volumes = sorted({i for p in patterns for i in range(len(names)) if fnmatch.fnmatchcase(names[i], p)})
+        for p in patterns:
+            if not fnmatch.filter(names, p):
+                raise GeometryNotFound("robot.collision.platform_volumes", f"{p!r} matches no geometry", names)
+        gm = pin.GeometryModel()
+        for i in volumes:
+            gm.addGeometryObject(pin.GeometryObject(src.geometryObjects[i]))
+        for ob in obstacles:
+            place = pin.SE3(pin.utils.rotate("z", ob.yaw), np.array(ob.position, dtype=float))
+            gm.addGeometryObject(pin.GeometryObject(f"obstacle_{ob.name}", 0, place, coal.Box(*ob.extents)))
+        nv = len(volumes)
+        for a in range(nv):
+            for b in range(len(obstacles)):
+                gm.addCollisionPair(pin.CollisionPair(a, nv + b))
+        self.geom_model = gm
+        self.geom_data = pin.GeometryData(gm)
+        self.pairs = [(names[volumes[a]], obstacles[b].name) for a in range(nv) for b in range(len(obstacles))]
+        self._pair_joint = [int(gm.geometryObjects[gm.collisionPairs[k].first].parentJoint)
+                            for k in range(len(gm.collisionPairs))]
+        self._c = self.f_max / (self.d0 * self.d0)
+        self.last_pairs: list[tuple[str, str]] = []  # the pairs inside d0 at the last evaluation
+        z = [np.zeros(0), np.zeros((0, robot.nv)), np.zeros(robot.nv), np.zeros((0, 0))]
+        for a in z:
+            a.setflags(write=False)
+        self._empty = TaskEvaluation(name, z[0], z[1], z[0], z[0], z[2], 0.0, float("inf"), z[3], z[3], ones_readonly(0))
+
+    def distances(self, state: RobotState) -> list:
+        """coal DistanceResults of every platform-obstacle pair at ``state`` (one C++ call)."""
+        pin.updateGeometryPlacements(self.robot.model, state.data, self.geom_model, self.geom_data)
+        pin.computeDistances(self.geom_model, self.geom_data)
+        return self.geom_data.distanceResults
+
+    def evaluate(self, state: RobotState) -> TaskEvaluation:
+        if not self.pairs:
+            return self._empty
+        results = self.distances(state)
+        inside = [k for k, r in enumerate(results) if r.min_distance < self.d0]
+        self.last_pairs = [self.pairs[k] for k in inside]
+        if not inside:
+            return self._empty
+        rows, dist = [], []
+        for k in inside:  # only pairs inside d0 cost per-pair Python work
+            r = results[k]
+            p_i, p_j = r.getNearestPoint1(), r.getNearestPoint2()
+            diff = p_j - p_i
+            nd = float(np.sqrt(diff.dot(diff)))
+            e = diff / nd if r.min_distance > 1e-9 and nd > 1e-12 else np.asarray(r.normal)  # (3.5)
+            rows.append(-e.dot(state.point_jacobian(self._pair_joint[k], p_i)))  # (3.7), obstacle at rest
+            dist.append(r.min_distance)
+        J = np.array(rows)
+        x = np.array(dist)
+        sgap = self.d0 - x
+        cs = self._c * sgap
+        F_sca = cs * sgap  # (3.10)
+        k_loc = 2.0 * cs  # (3.22)
+        w = (J.dot(state.M_inv) * J).sum(axis=1)  # 1/m (3.20)
+        c = 2.0 * self.xi * np.sqrt(np.divide(k_loc, w, out=np.zeros_like(w), where=w > 0.0))  # (3.23)
+        x_dot = J.dot(state.y_dot)
+        F = F_sca - c * x_dot
+        tau = F.dot(J)  # (3.24)
+        K, D = diag_pair_readonly(k_loc, c)
+        for a in (x, J, x_dot, F, tau):
+            a.setflags(write=False)
+        return new_evaluation(self.name, x, J, x_dot, F, tau, float(F_sca.dot(sgap)) / 3.0,  # sum of (3.8)
+                              float(x.min()), K, D, ones_readonly(len(inside)))
