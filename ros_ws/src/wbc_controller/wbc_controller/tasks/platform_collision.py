@@ -29,7 +29,7 @@ from ..damping import check_damping_ratio
 from ..environment import Obstacle
 from ..model.errors import ConfigError, GeometryNotFound
 from ..model.robot_model import RobotModel
-from ..model.state import RobotState
+from ..model.state import _CROSS, RobotState
 from ..readonly_arrays import ones as ones_readonly
 from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation
 
@@ -77,6 +77,10 @@ class PlatformCollisionAvoidance(Task):
                 gm.addCollisionPair(pin.CollisionPair(a, nv + b))
         self.geom_model = gm
         self.geom_data = pin.GeometryData(gm)
+        # references into geom_data's results (updated in place by every computeDistances): iterating
+        # the bound std::vector itself costs ~2 us per element and cycle
+        self._results = list(self.geom_data.distanceResults)
+        self._closest_index = 0
         self.pairs = [(names[volumes[a]], obstacles[b].name) for a in range(nv) for b in range(len(obstacles))]
         self._pair_joint = [int(gm.geometryObjects[gm.collisionPairs[k].first].parentJoint)
                             for k in range(len(gm.collisionPairs))]
@@ -90,29 +94,40 @@ class PlatformCollisionAvoidance(Task):
     def distances(self, state: RobotState) -> list:
         """coal DistanceResults of every platform-obstacle pair at ``state`` (one C++ call)."""
         pin.updateGeometryPlacements(self.robot.model, state.data, self.geom_model, self.geom_data)
-        pin.computeDistances(self.geom_model, self.geom_data)
-        return self.geom_data.distanceResults
+        self._closest_index = pin.computeDistances(self.geom_model, self.geom_data)  # the pair with the smallest d
+        return self._results
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         if not self.pairs:
             return self._empty
         results = self.distances(state)
-        inside = [k for k, r in enumerate(results) if r.min_distance < self.d0]
-        self.last_pairs = [self.pairs[k] for k in inside]
-        if not inside:
+        if results[self._closest_index].min_distance >= self.d0:  # nearest pair outside: nothing to do
+            self.last_pairs = []
             return self._empty
-        rows, dist = [], []
-        for k in inside:  # only pairs inside d0 cost per-pair Python work
-            r = results[k]
-            p_i, p_j = r.getNearestPoint1(), r.getNearestPoint2()
-            diff = p_j - p_i
-            nd = float(np.sqrt(diff.dot(diff)))
-            e = diff / nd if r.min_distance > 1e-9 and nd > 1e-12 else np.asarray(r.normal)  # (3.5)
-            rows.append(-e.dot(state.point_jacobian(self._pair_joint[k], p_i)))  # (3.7), obstacle at rest
-            dist.append(r.min_distance)
-        J = np.array(rows)
-        x = np.array(dist)
-        sgap = self.d0 - x
+        d0 = self.d0
+        dist = [r.min_distance for r in results]
+        inside = [k for k, dk in enumerate(dist) if dk < d0]
+        self.last_pairs = [self.pairs[k] for k in inside]
+        rs = [results[k] for k in inside]
+        x = np.array([dist[k] for k in inside])
+        pts = np.array([p for r in rs for p in (r.getNearestPoint1(), r.getNearestPoint2())])  # x_i, x_j
+        diff = pts[1::2] - pts[0::2]
+        nd = np.sqrt((diff * diff).sum(axis=1))
+        if x.min() > 1e-9 and nd.min() > 1e-12:
+            E = diff / nd[:, None]  # (3.5)
+        else:  # touching/penetrating: coal's normal instead of (x_j - x_i) / |.|
+            E = np.array([r.normal if (dk <= 1e-9 or n_ <= 1e-12) else dv / n_
+                          for r, dk, n_, dv in zip(rs, x.tolist(), nd.tolist(), diff)])
+        # (3.7) with the point Jacobian (3.15) of x_i on its joint, the obstacle at rest:
+        # J_d = -e^T (J_v - [x_i]x J_w) = -(e . J_v + (x_i x e) . J_w)
+        pxe = (pts[0::2, :, None] * E[:, None, :]).reshape(-1, 9).dot(_CROSS)  # rows x_i x e
+        Ce = np.concatenate((E, pxe), axis=1)  # (k, 6)
+        joints = [self._pair_joint[k] for k in inside]
+        if len(set(joints)) == 1:
+            J = -Ce.dot(state.joint_jacobian_world(joints[0]))
+        else:
+            J = -np.array([c.dot(state.joint_jacobian_world(j)) for c, j in zip(Ce, joints)])
+        sgap = d0 - x
         cs = self._c * sgap
         F_sca = cs * sgap  # (3.10)
         k_loc = 2.0 * cs  # (3.22)
