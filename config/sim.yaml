@@ -1,6 +1,6 @@
 # Parameters of the justin_sim node: `--ros-args --params-file config/sim.yaml`.
 # The simulator parameters mirror justin_sim.SimConfig (declared once there, validated at start-up);
-# units in brackets. The node-only parameters (mode .. attach_tools) are the node's own.
+# units in brackets. The node-only parameters (mode .. grasp_distance) are the node's own.
 justin_sim:
   ros__parameters:
     # --- simulator (justin_sim.SimConfig) ---
@@ -32,3 +32,4 @@ justin_sim:
     odom_frame: odom
     base_frame: base_link
     attach_tools: [""]           # e.g. ["right:wiper"]
+    grasp_distance: 0.05         # /{side}_hand/grasp reaches objects this close [m]

@@ -5,18 +5,23 @@ Topics (see the package README for QoS and rates):
               joint: torso, arms, head, legs, steering, drive), /odom (nav_msgs/Odometry),
               /tool_wrenches/{left,right} (WrenchStamped, contact wrench in the tool frame),
               /tool_poses/{left,right} (PoseStamped, ground-truth tool frame in the world),
-              /diagnostics (diagnostic_msgs/DiagnosticArray)
+              /object_poses/{name} (PoseStamped, ground-truth {name}_grasp frame of every graspable
+              object; sponge, wiper, broom, mug in the default scene), /diagnostics
+              (diagnostic_msgs/DiagnosticArray, with held_left/held_right)
   subscribed  /joint_effort_command (sensor_msgs/JointState: name + effort [N m]),
               /cmd_vel (geometry_msgs/TwistStamped, base frame), /leg_length_command
               (sensor_msgs/JointState: leg joint names + position [m]), /head_command
               (sensor_msgs/JointState: head_pan/head_tilt + position [rad]), /sim/external_wrench
               (geometry_msgs/WrenchStamped: world-frame push on body header.frame_id; zeros clear it)
+Services (std_srvs/Trigger): /{left,right}_hand/grasp (weld the object nearest to the hand where it is,
+if within ``grasp_distance``; the failure message says why not), /{left,right}_hand/release.
 
 Modes: ``realtime`` paces physics by the wall clock; ``lockstep`` publishes the state of step k
 and waits (at most ``lockstep_timeout`` of wall time) for the effort command stamped with that
 state's time before it steps, so a controller node in the loop makes runs deterministic. Until the
 first command arrives, the waiting state is published again every 0.1 s (DDS discovery may not be
-complete when the first one goes out).
+complete when the first one goes out). In both modes all callbacks (commands, services) run in the
+one thread that steps, between two physics steps.
 
 With ``render.output_dir`` set, the scene is rendered offscreen to PNG frames and an animated GIF
 (see :mod:`justin_sim.render`; parameters ``render.*``).
@@ -27,6 +32,7 @@ from __future__ import annotations
 import array
 import time
 from dataclasses import fields
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -41,15 +47,17 @@ from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
+from std_srvs.srv import Trigger
 
 from .config import SimConfig
 from .errors import SimError
 from .render import FrameRecorder, RenderConfig
-from .simulator import HAND_SIDES, HEAD_JOINT_NAMES, LEG_JOINT_NAMES, Simulator
+from .simulator import HAND_SIDES, HEAD_JOINT_NAMES, LEG_JOINT_NAMES, Pose, Simulator
 from .steering import WHEEL_NAMES
 
 MODES = ("realtime", "lockstep")
 LOCKSTEP_REPUBLISH_PERIOD = 0.1  # [s wall] repeat the waiting state until a controller answers
+WORLD_FRAME = "world"  # frame_id of the ground-truth tool and object poses
 
 # Node-only parameters: name -> (default, description). The simulator's own parameters come
 # from SimConfig, declared from its fields below, so each parameter is declared exactly once.
@@ -63,6 +71,7 @@ NODE_PARAMETERS: dict[str, tuple[object, str]] = {
     "odom_frame": ("odom", "frame of /odom's pose"),
     "base_frame": ("base_link", "child frame of /odom; /cmd_vel must be in it (or empty)"),
     "attach_tools": ([""], "tools to attach at start, as 'side:tool' (e.g. 'right:wiper')"),
+    "grasp_distance": (0.05, "/{side}_hand/grasp: max distance between the hand's and the object's grasp sites [m]"),
 }
 
 
@@ -73,6 +82,15 @@ def _stamp(t: float) -> Time:
 
 def _seconds(stamp: Time) -> float:
     return stamp.sec + stamp.nanosec * 1e-9
+
+
+def _pose_stamped(pose: Pose, stamp: Time) -> PoseStamped:
+    ps = PoseStamped()
+    ps.header.stamp, ps.header.frame_id = stamp, WORLD_FRAME
+    pp, q = ps.pose.position, ps.pose.orientation
+    pp.x, pp.y, pp.z = (float(v) for v in pose.position)
+    q.w, q.x, q.y, q.z = (float(v) for v in pose.quaternion)
+    return ps
 
 
 def _doubles(values: np.ndarray) -> array.array:
@@ -113,7 +131,7 @@ class SimNode(Node):
         p = {name: self.get_parameter(name).value for name in NODE_PARAMETERS}
         if p["mode"] not in MODES:
             raise SimError(f"parameter mode={p['mode']!r}; valid choices: {list(MODES)}")
-        for key in ("publish_rate", "lockstep_timeout", "diagnostics_period"):
+        for key in ("publish_rate", "lockstep_timeout", "diagnostics_period", "grasp_distance"):
             if not float(p[key]) > 0.0:
                 raise SimError(f"parameter {key} must be > 0, got {p[key]!r}")
         if int(p["aux_decimation"]) < 1:
@@ -124,6 +142,7 @@ class SimNode(Node):
         self.aux_decimation = int(p["aux_decimation"])
         self.publish_every = max(1, round(1.0 / (float(p["publish_rate"]) * self.config.timestep)))
         self.odom_frame, self.base_frame = p["odom_frame"], p["base_frame"]
+        self.grasp_distance = float(p["grasp_distance"])
 
         self.sim = Simulator(self.config)
         for item in p["attach_tools"]:
@@ -151,12 +170,18 @@ class SimNode(Node):
             s: self.create_publisher(WrenchStamped, f"/tool_wrenches/{s}", 10) for s in HAND_SIDES
         }
         self.pub_pose = {s: self.create_publisher(PoseStamped, f"/tool_poses/{s}", 10) for s in HAND_SIDES}
+        self.pub_object = {
+            name: self.create_publisher(PoseStamped, f"/object_poses/{name}", 10) for name in self.sim.tools
+        }
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
         self.create_subscription(JointState, "/joint_effort_command", self._on_efforts, 10)
         self.create_subscription(TwistStamped, "/cmd_vel", self._on_twist, 10)
         self.create_subscription(JointState, "/leg_length_command", self._on_legs, 10)
         self.create_subscription(JointState, "/head_command", self._on_head, 10)
         self.create_subscription(WrenchStamped, "/sim/external_wrench", self._on_external_wrench, 10)
+        for side in HAND_SIDES:
+            self.create_service(Trigger, f"/{side}_hand/grasp", partial(self._on_grasp, side))
+            self.create_service(Trigger, f"/{side}_hand/release", partial(self._on_release, side))
         self.create_timer(float(p["diagnostics_period"]), self.publish_diagnostics)
         self.get_logger().info(
             f"justin_sim: scene {self.config.scene!r}, {self.mode}, dt {self.config.timestep} s, "
@@ -230,6 +255,24 @@ class SimNode(Node):
         except SimError as err:
             self._reject("external_wrench", str(err))
 
+    # ------------------------------------------------------------------ services
+    def _on_grasp(self, side: str, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        try:
+            name = self.sim.grasp(side, self.grasp_distance)
+        except SimError as err:
+            response.success, response.message = False, str(err)
+        else:
+            response.success, response.message = True, f"{side} hand grasped {name!r}"
+        self.get_logger().info(f"/{side}_hand/grasp: {response.message}")
+        return response
+
+    def _on_release(self, side: str, request: Trigger.Request, response: Trigger.Response) -> Trigger.Response:
+        name = self.sim.detach_tool(side)
+        response.success = name is not None
+        response.message = f"{side} hand released {name!r}" if name is not None else f"the {side} hand holds nothing"
+        self.get_logger().info(f"/{side}_hand/release: {response.message}")
+        return response
+
     # ------------------------------------------------------------------ state
     def publish_state(self) -> None:
         s = self.sim.state(include_tools=False)
@@ -256,14 +299,11 @@ class SimNode(Node):
             self._publish_tools(stamp)
 
     def _publish_tools(self, stamp: Time) -> None:
+        for name, pub in self.pub_object.items():
+            pub.publish(_pose_stamped(self.sim.site_pose(f"{name}_grasp"), stamp))
         for side in HAND_SIDES:
-            pose, wrench = self.sim.tool_pose(side), self.sim.tool_wrench(side)
-            ps = PoseStamped()
-            ps.header.stamp, ps.header.frame_id = stamp, "world"
-            pp, q = ps.pose.position, ps.pose.orientation
-            pp.x, pp.y, pp.z = (float(v) for v in pose.position)
-            q.w, q.x, q.y, q.z = (float(v) for v in pose.quaternion)
-            self.pub_pose[side].publish(ps)
+            wrench = self.sim.tool_wrench(side)
+            self.pub_pose[side].publish(_pose_stamped(self.sim.tool_pose(side), stamp))
             ws = WrenchStamped()
             ws.header.stamp, ws.header.frame_id = stamp, wrench.frame
             f, tq = ws.wrench.force, ws.wrench.torque
@@ -289,6 +329,7 @@ class SimNode(Node):
         values = {f.name: getattr(st, f.name) for f in fields(st)}
         values.update({f"rejected_{k}": v for k, v in self._rejected.items()})
         values["lockstep_missed"] = self._lockstep_missed
+        values.update({f"held_{side}": self.sim.attached[side] or "none" for side in HAND_SIDES})
         values["sim_time"] = s.time
         values["mujoco_warnings"] = sum(self.sim.warnings().values())
         status = DiagnosticStatus(

@@ -248,6 +248,9 @@ class Simulator:
         self._hand_site = {
             s: self._id(mujoco.mjtObj.mjOBJ_SITE, f"{s}_tcp") for s in HAND_SIDES
         }
+        self._grasp_site = {
+            s: self._id(mujoco.mjtObj.mjOBJ_SITE, f"{s}_grasp") for s in HAND_SIDES
+        }
         self._hand_body = {
             s: self._id(mujoco.mjtObj.mjOBJ_BODY, f"{s}_hand") for s in HAND_SIDES
         }
@@ -522,6 +525,49 @@ class Simulator:
         self._update_body_owner()
         mujoco.mj_forward(self.model, self.data)
 
+    def grasp(self, side: str, max_distance: float = 0.05) -> str:
+        """Grasp the object (tool or mug) whose ``{name}_grasp`` site is nearest to the hand's ``{side}_grasp``.
+
+        The object is welded where it is (no teleport, no velocity change) if it is within ``max_distance`` [m]
+        and not held by the other hand; release it with :meth:`detach_tool`. Returns the object's name.
+        Raises UnknownNameError for an unknown hand, CommandError if the hand is not empty or nothing is in reach.
+        """
+        if side not in HAND_SIDES:
+            self._reject(
+                f"unknown hand {side!r}; valid hands: {list(HAND_SIDES)}",
+                UnknownNameError,
+            )
+        limit = self._vector([max_distance], 1, "grasp", ("max_distance",))[0]
+        if limit < 0.0:
+            self._reject(f"grasp: max_distance must be >= 0, got {limit}")
+        if self.attached[side] is not None:
+            self._reject(
+                f"{side} hand already holds {self.attached[side]!r}; release it first"
+            )
+        if not self.tools:
+            self._reject(f"nothing to grasp: scene {self.config.scene!r} has no graspable objects")
+        hand = self.data.site_xpos[self._grasp_site[side]]
+        dist = {
+            name: float(np.linalg.norm(self.data.site_xpos[t.grasp_site] - hand))
+            for name, t in self.tools.items()
+        }
+        name = min(dist, key=dist.__getitem__)
+        if dist[name] > limit:
+            self._reject(
+                f"nothing to grasp within {limit:.3f} m of the {side} hand: "
+                f"nearest is {name!r} at {dist[name]:.3f} m"
+            )
+        holder = next((s for s in HAND_SIDES if self.attached[s] == name), None)
+        if holder is not None:
+            self._reject(
+                f"{name!r} ({dist[name]:.3f} m from the {side} hand) is held by the {holder} hand"
+            )
+        _tools.grasp(self.model, self.data, self.tools[name], side)
+        self.attached[side] = name
+        self._update_body_owner()
+        mujoco.mj_forward(self.model, self.data)
+        return name
+
     def detach_tool(self, side: str) -> str | None:
         """Release whatever hand ``side`` holds; returns the tool name (None if the hand was empty)."""
         if side not in HAND_SIDES:
@@ -537,7 +583,8 @@ class Simulator:
         return tool
 
     def transform_grasp_tcp(self, tool: str) -> np.ndarray:
-        """Constant transform (4, 4) of ``{tool}_tcp`` in the hand's ``{side}_grasp`` frame while held."""
+        """Constant transform (4, 4) of ``{tool}_tcp`` in the hand's ``{side}_grasp`` frame while held after
+        :meth:`attach_tool` (:meth:`grasp` keeps the relative pose it finds instead)."""
         if tool not in self.tools:
             raise UnknownNameError(
                 f"unknown tool {tool!r}; tools in this scene: {sorted(self.tools)}"

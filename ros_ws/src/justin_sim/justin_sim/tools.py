@@ -4,8 +4,9 @@ Each tool is a free body in the scene whose origin is its grasp frame (site ``{t
 whose tool frame is the site ``{tool}_tcp`` (x axis = pressing direction, as in Table 7.1). The scene
 holds one weld equality ``grasp_{side}_{tool}`` per hand and tool, inactive at load. Attaching
 teleports the tool so that ``{tool}_grasp`` coincides with the hand's ``{side}_grasp`` site, gives
-it the hand's velocity, writes the weld's relative pose and activates it; detaching deactivates the
-weld (the tool then falls freely). Hand-tool contacts are excluded in the scene.
+it the hand's velocity, writes the weld's relative pose and activates it. Grasping (:func:`grasp`)
+welds the object where it is: the weld's relative pose is the current one, nothing moves.
+Detaching deactivates the weld (the tool then falls freely). Hand-tool contacts are excluded in the scene.
 """
 
 from __future__ import annotations
@@ -116,6 +117,30 @@ def attach(
     model.eq_data[eq, 0:3] = 0.0
     model.eq_data[eq, 3:6] = model.site_pos[site]
     model.eq_data[eq, 6:10] = model.site_quat[site]
+    data.eq_active[eq] = 1
+
+
+def grasp(model: mujoco.MjModel, data: mujoco.MjData, tool: ToolGrasp, side: str) -> None:
+    """Weld ``tool`` to the hand ``side`` at their current relative pose (no teleport, velocities untouched).
+
+    Needs the current kinematics (``xpos``/``xquat``), as between two :meth:`Simulator.step` calls.
+    """
+    if side not in HAND_SIDES:
+        raise UnknownNameError(
+            f"unknown hand {side!r}; valid hands: {list(HAND_SIDES)}"
+        )
+    eq = tool.welds[side]
+    hand = model.site_bodyid[mujoco.mj_name2id(model, mujoco.mjtObj.mjOBJ_SITE, f"{side}_grasp")]
+    assert model.eq_obj1id[eq] == hand and model.eq_obj2id[eq] == tool.body, "weld must be hand -> tool"
+    # weld with anchor 0: xpos_hand + R_hand relpos = xpos_tool and quat_hand * relquat = quat_tool
+    rot = data.xmat[hand].reshape(3, 3)
+    inv = np.zeros(4)
+    mujoco.mju_negQuat(inv, data.xquat[hand])
+    relquat = np.zeros(4)
+    mujoco.mju_mulQuat(relquat, inv, data.xquat[tool.body])
+    model.eq_data[eq, 0:3] = 0.0
+    model.eq_data[eq, 3:6] = rot.T @ (data.xpos[tool.body] - data.xpos[hand])
+    model.eq_data[eq, 6:10] = relquat
     data.eq_active[eq] = 1
 
 
