@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import pinocchio as pin
-from ros_graph import entry_script
+from ros_graph import REPO_ROOT, entry_script
+
+STATE_TIMEOUT = 0.05  # [s] the controller's watchdog in the node tests
 
 
 class GravityController:
@@ -88,3 +90,12 @@ def start_sim(launch, graph, *args):
 
 def stamp_s(stamp) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
+
+
+def start_controller(launch, graph, *params: str):
+    """The wbc_controller node with config/controller.yaml (publishing every 5th cycle), discovered."""
+    args = ["--ros-args", "--params-file", str(REPO_ROOT / "config" / "controller.yaml"), "-p", f"state_timeout:={STATE_TIMEOUT}",
+            "-p", "publish_decimation:=5", *params]
+    proc = launch(entry_script("wbc_controller", "controller_node"), *args)
+    graph.wait_for_node("/wbc_controller", timeout=40.0, process=proc)
+    return proc

@@ -7,20 +7,9 @@ import time
 
 import numpy as np
 import pytest
-from ros_graph import REPO_ROOT, entry_script
-from sim_helpers import stamp_s, start_sim
+from sim_helpers import STATE_TIMEOUT, stamp_s, start_controller, start_sim
 
 pytestmark = [pytest.mark.node, pytest.mark.timeout(180)]
-
-STATE_TIMEOUT = 0.05  # [s] controller watchdog
-
-
-def start_controller(launch, graph, *params: str):
-    args = ["--ros-args", "--params-file", str(REPO_ROOT / "config" / "controller.yaml"), "-p", f"state_timeout:={STATE_TIMEOUT}",
-            "-p", "publish_decimation:=5", *params]
-    proc = launch(entry_script("wbc_controller", "controller_node"), *args)
-    graph.wait_for_node("/wbc_controller", timeout=40.0, process=proc)
-    return proc
 
 
 def lockstep_sim(launch, graph):
