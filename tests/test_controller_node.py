@@ -61,6 +61,9 @@ def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
     volumes = [m for m in markers[-1].markers if m.ns == "collision_volumes"]
     assert sum(m.type == Marker.CYLINDER for m in volumes) + sum(m.type == Marker.SPHERE for m in volumes) >= 27
     assert next(m for m in markers[-1].markers if m.ns == "active_pairs").type == Marker.LINE_LIST
+    boxes = {m.text: m for m in markers[-1].markers if m.ns == "obstacles"}  # config/environment.yaml
+    assert set(boxes) == {"table", "window"} and boxes["table"].type == Marker.CUBE
+    assert (boxes["table"].scale.x, boxes["table"].scale.y, boxes["table"].pose.position.y) == (0.8, 0.6, -1.05)
     assert icrs and all(math.isfinite(m.point.x) and math.isfinite(m.point.y) for m in icrs)  # the base moved
 
 

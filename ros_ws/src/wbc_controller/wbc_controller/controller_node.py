@@ -10,7 +10,7 @@ Publishes every ``publish_decimation``-th cycle /storage_functions (wbc_msgs/Sto
 /wbc/tcp_wrench/<task> (WrenchStamped, commanded, tool frame), /wbc/icr (PointStamped, ICR of the
 commanded base twist in the base frame, when finite), with ``platform_singularity`` also
 /leg_length_command (sensor_msgs/JointState: leg joint names + position [m], Sec. 3.2); every ``marker_decimation``-th cycle
-/wbc/collision_markers (visualization_msgs/MarkerArray: volumes and close pairs); /diagnostics at 4 Hz.
+/wbc/collision_markers (visualization_msgs/MarkerArray: volumes, close pairs, obstacles); /diagnostics at 4 Hz.
 Subscribes /cartesian_trajectory (wbc_msgs/CartesianTrajectory). Services /set_hierarchy
 (wbc_msgs/SetHierarchy) and /emergency_stop (std_srvs/SetBool: true holds, false releases).
 
@@ -252,7 +252,8 @@ class ControllerNode(Node):
         if self._cycles % self.decimation == 0:
             self._publish_state(js.header.stamp, out)
         if self.marker_decimation and self._cycles % self.marker_decimation == 0:
-            self.pub_markers.publish(collision_markers(self.ctl.last_state, self.marker_distance, js.header.stamp))
+            self.pub_markers.publish(collision_markers(self.ctl.last_state, self.marker_distance, js.header.stamp,
+                                                       self.ctl.config.obstacles))
 
     def _send(self, stamp: Time, torques: dict[str, float], twist) -> None:
         tw = TwistStamped()
@@ -377,9 +378,19 @@ class ControllerNode(Node):
         self.pub_diag.publish(diag)
 
 
-def collision_markers(state, d_max: float, stamp: Time) -> MarkerArray:
-    """The swept-sphere volumes (green) and the pairs closer than ``d_max`` (red lines)."""
+def collision_markers(state, d_max: float, stamp: Time, obstacles=()) -> MarkerArray:
+    """The swept-sphere volumes (green), the pairs closer than ``d_max`` (red lines) and the
+    obstacles of the platform collision avoidance (grey boxes)."""
     markers = MarkerArray()
+    for k, ob in enumerate(obstacles):
+        m = Marker(ns="obstacles", id=k, type=Marker.CUBE, action=Marker.ADD, text=ob.name)
+        m.header.stamp, m.header.frame_id = stamp, "world"
+        m.pose.position.x, m.pose.position.y, m.pose.position.z = (float(v) for v in ob.position)
+        m.pose.orientation.z, m.pose.orientation.w = math.sin(ob.yaw / 2), math.cos(ob.yaw / 2)
+        m.scale.x, m.scale.y, m.scale.z = (float(v) for v in ob.extents)
+        m.color.r = m.color.g = m.color.b = 0.5
+        m.color.a = 0.3
+        markers.markers.append(m)
     mid = 0
     for vol in collision_volumes(state):
         parts = [(vol.transform_world_volume, Marker.SPHERE, 2 * vol.radius, 2 * vol.radius)]
