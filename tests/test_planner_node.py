@@ -64,8 +64,8 @@ def test_bad_file_rejected_then_short_task_completes(launch, graph):
     graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 100)
     graph.node.create_subscription(PoseStamped, "/tool_poses/right", truth.append, 1000)
     graph.node.create_subscription(CartesianTrajectory, "/cartesian_trajectory", trajs.append, 100)
-    grasp: list = []
-    graph.node.create_subscription(PoseStamped, "/wbc/tcp_pose/wiper", grasp.append, 1000)
+    model: list = []  # the wiper's frame from the measured joints (the controller's model + the tool's tcp)
+    graph.node.create_subscription(PoseStamped, "/wbc/tcp_pose/wiper", model.append, 1000)
     client = ActionClient(graph.node, ExecuteTask, "/execute_task")
     start_stack(launch, graph)
     assert client.wait_for_server(timeout_sec=20.0)
@@ -110,27 +110,23 @@ def test_bad_file_rejected_then_short_task_completes(launch, graph):
     p_cmd = np.array([[pt.pose.position.x, pt.pose.position.y, pt.pose.position.z] for pt in stroke.points])
     p_true = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in truth])
     t_true = np.array([stamp_s(m.header.stamp) for m in truth])
-    # tool frame = grasp frame + 0.27 m along the grasp z axis (commanded: grasp frame)
-    from task_planner.geometry import quat_to_matrix
-
-    q_end = stroke.points[-1].pose.orientation
-    tool_end_cmd = p_cmd[-1] + quat_to_matrix([q_end.x, q_end.y, q_end.z, q_end.w])[:, 2] * 0.27
-    q0 = stroke.points[0].pose.orientation
-    tool_start_cmd = p_cmd[0] + quat_to_matrix([q0.x, q0.y, q0.z, q0.w])[:, 2] * 0.27
+    # the commanded points are tool-frame poses (the controller acts on the wiper's frame itself)
+    tool_start_cmd, tool_end_cmd = p_cmd[0], p_cmd[-1]
     d_start_end = np.linalg.norm(tool_end_cmd - tool_start_cmd)
     err_start = np.linalg.norm(p_true - tool_start_cmd, axis=1).min()
     err_end = np.linalg.norm(p_true - tool_end_cmd, axis=1).min()
-    p_grasp = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in grasp])
-    grasp_end = np.linalg.norm(p_grasp - p_cmd[-1], axis=1).min()
+    p_model = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in model])
+    model_end = np.linalg.norm(p_model - tool_end_cmd, axis=1).min()
+    truth_vs_model = np.linalg.norm(p_true[-1] - p_model[-1])
     print(f"stroke: commanded tool travel {d_start_end:.4f} m; closest measured tool frame to the stroke start "
-          f"{err_start * 1e3:.1f} mm, to its end {err_end * 1e3:.1f} mm; grasp frame to its commanded end "
-          f"{grasp_end * 1e3:.1f} mm; {len(t_true)} ground-truth poses over {t_true[-1] - t_true[0]:.2f} s")
+          f"{err_start * 1e3:.1f} mm, to its end {err_end * 1e3:.1f} mm; model tool frame to its commanded end "
+          f"{model_end * 1e3:.1f} mm, to the ground truth at the end {truth_vs_model * 1e3:.1f} mm; "
+          f"{len(t_true)} ground-truth poses over {t_true[-1] - t_true[0]:.2f} s")
     assert d_start_end == pytest.approx(0.05, abs=1e-6)
-    # a phase ends when S < 0.1 J for 0.2 s: with 500 N/m along grasp y that admits ~2 cm, and the
+    # a phase ends when S < 0.1 J for 0.2 s: with 500 N/m along the tool y that admits ~2 cm, and the
     # controller does not model the wiper's 0.23 kg
-    assert grasp_end < 0.015  # measured 9.4 mm
-    # the tool tip is 0.27 m from the controlled grasp frame (rotational stiffness 10 Nm/rad, Table 7.1)
-    assert err_start < 0.02 and err_end < 0.02  # measured 14.1 mm, 9.7 mm
+    assert model_end < 0.015 and err_start < 0.02 and err_end < 0.02  # measured 8.0, 13.9, 8.0 mm
+    assert truth_vs_model < 0.005  # the tcp parameters are the simulator's wiper frame (5 ms of lag allowed)
 
     # 3) the same task again, canceled during its contact phase: held, reported as canceled
     from action_msgs.msg import GoalStatus

@@ -36,34 +36,37 @@ TABLE_7_1 = {
 
 
 @pytest.mark.parametrize("name", sorted(TABLE_7_1))
-def test_table_7_1_values_reach_the_controller_in_grasp_axes(robot, name):
-    """Sent stiffness/limits = Table 7.1 permuted by the grasp->tool rotation: K_grasp = R K_tool R^T."""
+def test_table_7_1_values_reach_the_controller_on_the_tool_frame(robot, name):
+    """Sent on the hand's grasp frame with the tool frame as tcp_* parameters; the stiffness and the
+    limits are Table 7.1's, unchanged, along the tool axes."""
+    from wbc_controller.whole_body import _tcp_parameter
+
     tool, k_t, k_r, limits, actuators = TABLE_7_1[name]
     task = load_task(TASKS / f"{name}.yaml", robot)
     assert sorted(task.actuators) == sorted(actuators)
-    R = task.tools[tool].T_grasp_tool[:3, :3]
     sent = _task(task.hierarchy, tool)
     assert sent.frame == f"{task.tools[tool].hand}_grasp"
-    K_t = R @ np.diag(k_t) @ R.T  # tool stiffness expressed in grasp axes
-    K_r = R @ np.diag(k_r) @ R.T
-    np.testing.assert_allclose(np.diag(sent.stiffness[:3]), K_t, atol=1e-9)
-    np.testing.assert_allclose(np.diag(sent.stiffness[3:]), K_r, atol=1e-9)
-    # a tool-frame force f_tool within the limits maps to f_grasp = R f_tool within the sent limits
-    lo, hi = np.array(sent.force_min[:3]), np.array(sent.force_max[:3])
-    for i, (a, b) in enumerate(limits):
-        for f in (a, b):
-            if math.isinf(f):
-                continue
-            f_grasp = R @ np.eye(3)[i] * f
-            j = int(np.argmax(np.abs(f_grasp)))
-            assert f_grasp[j] == pytest.approx(hi[j] if f_grasp[j] > 0 else lo[j])
+    assert sent.stiffness == (*k_t, *k_r)
+    assert list(zip(sent.force_min[:3], sent.force_max[:3])) == limits
+    tcp = _tcp_parameter(dict(sent.parameters), sent.name)
+    np.testing.assert_allclose(tcp.homogeneous, task.tools[tool].T_grasp_tool, atol=1e-12)
 
 
-def test_window_presses_along_grasp_z_with_10_N(robot):
+def test_window_presses_along_the_tool_x_axis_with_10_N(robot):
     sent = _task(load_task(TASKS / "window.yaml", robot).hierarchy, "wiper")
-    assert sent.stiffness == (1000.0, 500.0, 100.0, 10.0, 10.0, 500.0)
-    assert sent.force_max == (INF, INF, 10.0, INF, INF, INF)
+    assert sent.stiffness == (100.0, 500.0, 1000.0, 500.0, 10.0, 10.0)
+    assert sent.force_max == (10.0, INF, INF, INF, INF, INF)
     assert sent.force_min == (-INF,) * 6
+
+
+def test_a_follower_offset_in_the_leaders_grasp_frame_moves_with_its_tool_frame(robot):
+    """broom: the left hand 35 cm up the stick from the right grasp; the leader is now controlled at the
+    broom's tool frame, so the offset is re-expressed there: T_grasp_follower = T_grasp_tool T_tool_follower."""
+    task = load_task(TASKS / "broom.yaml", robot)
+    f = task.followers["left_hand"]
+    T = task.tools["broom"].T_grasp_tool @ f.T_leader_follower
+    np.testing.assert_allclose(T[:3, 3], [0.0, 0.0, -0.35], atol=1e-12)
+    np.testing.assert_allclose(T[:3, :3], np.eye(3), atol=1e-12)
 
 
 def test_tool_transforms_match_the_simulator(robot):
@@ -110,7 +113,6 @@ BAD = {
     "inconsistent_actuators": ("tools.wiper.hand", "'right_arm' is not in actuators"),
     "unknown_actuator": ("actuators[1]", "unknown joint group 'legs'; valid"),
     "stroke_outside_surface": ("motion.wiper.strokes[0]", "outside the surface"),
-    "tool_not_axis_aligned": ("tools.wiper.grasp_tcp.rpy", "must be aligned"),
     "unknown_reaction": ("reactions.local_minimum.action", "'pray' is not valid; valid"),
     "conflict_above_execution": ("supervision.conflict_levels.task_execution", "not below the execution level"),
     "negative_depth": ("motion.wiper.depth", "must be >= 0"),

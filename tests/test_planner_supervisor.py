@@ -194,7 +194,8 @@ def test_conflict_relaxes_the_wiper_stiffness_then_aborts(window):
     hier = [c for c in out if isinstance(c, SendHierarchy)]
     assert [c.kind for c in out if hasattr(c, "kind")] == ["conflict", "relax"]
     wiper = next(t for lvl in hier[0].hierarchy["levels"] for t in lvl["tasks"] if t["name"] == "wiper")
-    assert wiper["stiffness"] == [500.0, 250.0, 50.0, 5.0, 5.0, 250.0]  # x0.5 of the grasp-axis values
+    assert wiper["stiffness"] == [50.0, 250.0, 500.0, 250.0, 5.0, 5.0]  # x0.5 of Table 7.1 (tool axes)
+    assert wiper["parameters"]["tcp_z"] == pytest.approx(0.27)  # still on the wiper's frame
     t, out = drive(ex, t, rising, t + 60.0)
     fin = next(c for c in out if isinstance(c, Finish))
     assert not fin.success and fin.reason.startswith("conflict: conflict in phase approach: level 'singularity'")

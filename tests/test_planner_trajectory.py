@@ -1,4 +1,4 @@
-"""Stroke trajectories of the task planner (Sec. 7.3): geometry, timing, tool-to-grasp conversion."""
+"""Stroke trajectories of the task planner (Sec. 7.3): geometry, timing, followers of a held tool."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from ros_graph import REPO_ROOT
 from task_planner import RobotInfo, load_task, min_jerk, plan_phase
-from task_planner.geometry import matrix_to_quat, quat_to_matrix, rot_y, rot_z, transform
+from task_planner.geometry import inverse, matrix_to_quat, quat_to_matrix, rot_y, rot_z, transform
 
 TASKS = REPO_ROOT / "config" / "tasks"
 
@@ -23,7 +23,7 @@ def robot():
     return RobotInfo.from_yaml(REPO_ROOT / "config" / "robots" / "justin.yaml")
 
 
-START = transform(rot_z(0.3) @ rot_y(1.2), [0.6, -0.3, 0.9])  # right_grasp somewhere near home
+START = transform(rot_z(0.3) @ rot_y(1.2), [0.6, -0.3, 0.9])  # a tool frame somewhere near home
 
 
 def test_min_jerk_profile():
@@ -45,7 +45,7 @@ def test_quaternion_roundtrip_seeded():
 
 def test_window_phases_follow_the_pane(window):
     """Approach ends 8 cm in front of the pane, contact goes 15 cm behind it (Sec. 7.3), strokes stay
-    at that depth, the retreat returns to the standoff; grasp = tool - 0.27 m along the tool x."""
+    at that depth, the retreat returns to the standoff; the controller gets the tool frame itself."""
     x_pane = 1.29
     approach = plan_phase(window, "approach", {"wiper": START}).trajectories["wiper"]
     np.testing.assert_allclose(approach.positions[0], START[:3, 3], atol=1e-9)  # starts where the hand is
@@ -59,11 +59,10 @@ def test_window_phases_follow_the_pane(window):
     for y, z in ((-0.35, 1.5), (-0.35, 1.3), (0.05, 1.3), (0.05, 1.1), (-0.35, 1.1)):
         d = np.linalg.norm(execute.tool_positions[:, 1:] - [y, z], axis=1).min()
         assert d < 1e-9
-    # grasp frame: z axis along world x (tool x = pressing = grasp z), 0.27 m behind the tool frame
+    # the tool frame: x axis (pressing) along world x, into the pane
     for q, p, pt in zip(execute.quaternions, execute.positions, execute.tool_positions):
-        R = quat_to_matrix(q)
-        np.testing.assert_allclose(R[:, 2], [1.0, 0.0, 0.0], atol=1e-9)
-        np.testing.assert_allclose(p, pt - [0.27, 0.0, 0.0], atol=1e-9)
+        np.testing.assert_allclose(quat_to_matrix(q)[:, 0], [1.0, 0.0, 0.0], atol=1e-9)
+        np.testing.assert_allclose(p, pt, atol=1e-12)
     retreat = plan_phase(window, "retreat", {}).trajectories["wiper"]
     np.testing.assert_allclose(retreat.tool_positions[-1], [x_pane - 0.08, -0.35, 1.1], atol=1e-9)
 
@@ -93,7 +92,7 @@ def test_approach_alternative_passes_its_via_point(window):
 def test_approach_turns_to_the_stroke_orientation(window):
     plan = plan_phase(window, "approach", {"wiper": START}).trajectories["wiper"]
     np.testing.assert_allclose(quat_to_matrix(plan.quaternions[0]), START[:3, :3], atol=1e-9)
-    np.testing.assert_allclose(quat_to_matrix(plan.quaternions[-1])[:, 2], [1, 0, 0], atol=1e-9)
+    np.testing.assert_allclose(quat_to_matrix(plan.quaternions[-1])[:, 0], [1, 0, 0], atol=1e-9)
     dq = np.einsum("ij,ij->i", plan.quaternions[1:], plan.quaternions[:-1])
     assert dq.min() > 0.99  # continuous sign, small steps
 
@@ -110,17 +109,24 @@ def test_mug_circles_inside_the_mug(robot):
     assert abs(angle[-1] - angle[0]) / (2 * math.pi) == pytest.approx(3.0, abs=1e-6)  # 3 turns
 
 
+def _grasp_poses(traj, T_grasp_tool):
+    """World poses of the leader's grasp frame along a tool-frame trajectory."""
+    T_tool_grasp = inverse(T_grasp_tool)
+    return [transform(quat_to_matrix(q), p) @ T_tool_grasp for q, p in zip(traj.quaternions, traj.positions)]
+
+
 def test_broom_follower_keeps_its_offset(robot):
+    """The left hand stays 35 cm up the stick from the right grasp frame (broom.yaml's offset)."""
     broom = load_task(TASKS / "broom.yaml", robot)
     plan = plan_phase(broom, "execute", {})
     lead, left = plan.trajectories["broom"], plan.trajectories["left_hand"]
-    for ql, pl, qf, pf in zip(lead.quaternions, lead.positions, left.quaternions, left.positions):
-        R = quat_to_matrix(ql)
-        np.testing.assert_allclose(pf, pl + R @ [0.0, 0.0, -0.35], atol=1e-9)
-        np.testing.assert_allclose(quat_to_matrix(qf), R, atol=1e-9)
+    grasps = _grasp_poses(lead, broom.tools["broom"].T_grasp_tool)
+    for T_g, qf, pf in zip(grasps, left.quaternions, left.positions):
+        np.testing.assert_allclose(pf, T_g[:3, 3] + T_g[:3, :3] @ [0.0, 0.0, -0.35], atol=1e-9)
+        np.testing.assert_allclose(quat_to_matrix(qf), T_g[:3, :3], atol=1e-9)
     # broom head 5 cm below the floor (pressing reference), stick vertical: grasp 1 m above the head
     np.testing.assert_allclose(lead.tool_positions[:, 2], -0.05, atol=1e-12)
-    np.testing.assert_allclose(lead.positions[:, 2], 0.95, atol=1e-9)
+    np.testing.assert_allclose([T[2, 3] for T in grasps], 0.95, atol=1e-9)
 
 
 def test_broom_follower_blends_in_from_its_own_pose(robot):
@@ -131,7 +137,7 @@ def test_broom_follower_blends_in_from_its_own_pose(robot):
     lead, left = plan.trajectories["broom"], plan.trajectories["left_hand"]
     np.testing.assert_allclose(left.positions[0], left_start[:3, 3], atol=1e-9)
     np.testing.assert_allclose(quat_to_matrix(left.quaternions[0]), left_start[:3, :3], atol=1e-9)
-    R_end = quat_to_matrix(lead.quaternions[-1])
-    np.testing.assert_allclose(left.positions[-1], lead.positions[-1] + R_end @ [0.0, 0.0, -0.35], atol=1e-9)
+    T_end = _grasp_poses(lead, broom.tools["broom"].T_grasp_tool)[-1]
+    np.testing.assert_allclose(left.positions[-1], T_end[:3, 3] + T_end[:3, :3] @ [0.0, 0.0, -0.35], atol=1e-9)
     step = np.linalg.norm(np.diff(left.positions, axis=0), axis=1).max()
     assert step < 0.05  # no jump of the target

@@ -96,3 +96,35 @@ def test_invalid_parameters_are_rejected(robot):
         CartesianImpedance(robot, "left_tcp", (100.0, -1.0, 1.0))
     with pytest.raises(ConfigError):
         CartesianImpedance(robot, "left_tcp", force_limits=[[1.0, 10.0], [-1, 1], [-1, 1]])  # lower > 0
+
+
+def test_a_held_tool_is_controlled_at_its_own_frame(robot):
+    """tcp = the tool frame in the model frame (Table 7.1: stiffness about the tool's origin): the task
+    equals one on a model frame placed there -- same error, Jacobian (finite differences), force."""
+    rng = np.random.default_rng(22)
+    tcp = pin.SE3(pin.exp3(np.array([0.0, -np.pi / 2, 0.0])), np.array([0.0, 0.0, 0.27]))  # the wiper's
+    task = _task(robot, force_limits=[[-INF, 10.0], [-INF, INF], [-INF, INF]], tcp=tcp)
+    worst_J = worst_g = 0.0
+    for _ in range(6):
+        y = robot.random_configuration(rng)
+        st = robot.state(y, rng.normal(size=robot.nv))
+        ev = task.evaluate(st)
+        T_tool = st.frame_pose("left_tcp") * tcp
+        assert task.pose(st).isApprox(T_tool, 1e-12)
+        e_p = T_tool.rotation.T @ (T_tool.translation - task.target.translation)
+        np.testing.assert_allclose(ev.x[:3], e_p, atol=1e-12)  # the error of the tool frame, in tool axes
+        J_fd = fd_jacobian(lambda z: task.evaluate(robot.state(z)).x, y)
+        g_fd = fd_gradient(lambda z: task.evaluate(robot.state(z)).potential, y)
+        worst_J = max(worst_J, np.max(np.abs(J_fd - ev.J)))
+        worst_g = max(worst_g, np.max(np.abs(g_fd + task.evaluate(robot.state(y)).tau)))
+        assert ev.F[0] <= 10.0  # the pressing limit along the tool x axis
+    assert worst_J < 1e-6 and worst_g < 1e-5
+    # at rest with the target 1 cm behind the tool along its x axis: F_x = 100 N/m * 0.01 m, nothing else
+    st = robot.state(robot.neutral())
+    T = task.pose(st)
+    task.set_target(pin.SE3(T.rotation, T.translation + T.rotation[:, 0] * 0.01))
+    np.testing.assert_allclose(task.evaluate(st).F, [1.0, 0, 0, 0, 0, 0], atol=1e-9)
+    task.set_target_from_state(st)
+    assert task.target.isApprox(T, 1e-12)
+    with pytest.raises(ConfigError, match="rigid transform"):
+        CartesianImpedance(robot, "left_tcp", tcp=pin.SE3(2.0 * np.eye(3), np.zeros(3)))

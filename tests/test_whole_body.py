@@ -168,6 +168,26 @@ def test_a_task_force_held_at_its_limit_does_not_drive_the_base_through_the_dead
     assert max(abs(v) for v in twists[15.0]) == 0.0
 
 
+def test_a_tool_given_as_tcp_parameters_is_the_controlled_and_reported_frame():
+    """The planner sends a held tool as tcp_* parameters of its hand's task: the controller reports the
+    tool frame's pose (/wbc/tcp_pose/*) and rejects a quaternion that is not unit, naming the key."""
+    tool = {"tcp_x": 0.0, "tcp_y": 0.0, "tcp_z": 0.27, "tcp_qx": 0.0, "tcp_qy": -math.sqrt(0.5), "tcp_qz": 0.0,
+            "tcp_qw": math.sqrt(0.5)}
+    spec = spec_from_mapping({"name": "wiper", "levels": [{"tasks": [
+        {"name": "wiper", "type": "cartesian_impedance", "frame": "right_grasp", "parameters": tool}]}]})
+    ctl = WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml"), spec)
+    y = ctl.robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "right_arm_4": -1.0})
+    out = ctl.compute(y, np.zeros_like(y), 0.0, 0.001)
+    T = ctl.robot.state(y).frame_pose("right_grasp") * pin.XYZQUATToSE3(np.array([0, 0, 0.27, 0, -math.sqrt(0.5), 0,
+                                                                                  math.sqrt(0.5)]))
+    assert out.tool_poses["wiper"].isApprox(T, 1e-9)
+    np.testing.assert_allclose(T.rotation[:, 0], ctl.robot.state(y).frame_pose("right_grasp").rotation[:, 2], atol=1e-9)
+    bad = spec_from_mapping({"name": "bad", "levels": [{"tasks": [
+        {"name": "wiper", "type": "cartesian_impedance", "frame": "right_grasp", "parameters": {**tool, "tcp_qw": 0.9}}]}]})
+    with pytest.raises(HierarchySpecError, match=r"levels\[0\]\.tasks\[0\].*tcp_q.*not a unit quaternion"):
+        ctl.set_hierarchy(bad, 0.0)
+
+
 def test_every_task_type_builds_from_the_defaults_of_the_schema():
     """A task given only its type (and a frame where it needs one) gets the schema's documented parameter
     defaults, and those are values the task accepts (torso_workspace's load_force once defaulted to 0 N,

@@ -99,21 +99,3 @@ def exp3(w) -> np.ndarray:
     k = w / a
     K = np.array([[0.0, -k[2], k[1]], [k[2], 0.0, -k[0]], [-k[1], k[0], 0.0]])
     return np.eye(3) + math.sin(a) * K + (1.0 - math.cos(a)) * (K @ K)
-
-
-def signed_axis_permutation(R: np.ndarray, tol: float = 1e-6) -> tuple[tuple[int, ...], tuple[float, ...]] | None:
-    """If R is a signed permutation (axes aligned), return (perm, sign) with R[i, perm[i]] = sign[i].
-
-    Then a diagonal stiffness K_b in frame b maps to frame a as K_a[i] = K_b[perm[i]] (R K_b R^T is
-    diagonal) and a force component f_a[i] = sign[i] f_b[perm[i]]. Returns None otherwise.
-    """
-    perm, sign = [], []
-    for i in range(3):
-        j = int(np.argmax(np.abs(R[i])))
-        if abs(abs(R[i, j]) - 1.0) > tol or np.sum(np.abs(R[i])) - 1.0 > tol:
-            return None
-        perm.append(j)
-        sign.append(float(np.sign(R[i, j])))
-    if sorted(perm) != [0, 1, 2]:
-        return None
-    return tuple(perm), tuple(sign)

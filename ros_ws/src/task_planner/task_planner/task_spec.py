@@ -7,11 +7,11 @@ criteria and supervision thresholds of Sec. 7.2, reactions). The schema is docum
 README; every error names the file, the key path and the problem (:class:`TaskSpecError`).
 
 Tool-frame handling: the controller's robot model does not contain a held tool. A Cartesian task
-whose ``frame`` names a tool is therefore sent on the hand's grasp frame (``{hand}_grasp``); its
-Table 7.1 stiffness and force limits, given along the tool axes, are permuted into the grasp-frame
-axes (the grasp-to-tool rotation must be axis-aligned), and the trajectories of the tool frame are
-converted to grasp-frame trajectories (``T_world_grasp = T_world_tool T_grasp_tool^-1``).
-Limitation: the rotational stiffness then acts about the grasp origin, not about the tool tip.
+whose ``frame`` names a tool is therefore sent on the hand's grasp frame (``{hand}_grasp``) with the
+tool frame as its ``tcp_*`` parameters (position, unit quaternion): the controller then acts on the
+tool frame itself, so the Table 7.1 stiffness and limits stay along the tool axes and the rotational
+stiffness acts about the tool's origin (the wiper blade, the sponge, the broom head). The
+trajectories and the reported poses (``/wbc/tcp_pose/<task>``) are tool-frame poses.
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ import yaml
 from wbc_controller.hierarchy_spec import HierarchySpecData, HierarchySpecError, spec_from_mapping
 
 from .errors import TaskSpecError
-from .geometry import rpy_to_matrix, signed_axis_permutation, transform
+from .geometry import inverse, matrix_to_quat, rpy_to_matrix, transform
 
 HANDS = ("left", "right")
 REACTION_ACTIONS = ("retry_approach", "relax", "abort")
@@ -86,7 +86,7 @@ class Follower:
 
     task: str
     leader: str
-    T_leader_follower: np.ndarray  # (4, 4)
+    T_leader_follower: np.ndarray  # (4, 4) in the leader's controlled (tool) frame; the YAML gives it in the model frame
 
 
 @dataclass(frozen=True)
@@ -135,13 +135,8 @@ class TaskDefinition:
     supervision: Supervision
     reactions: Mapping[str, Reaction]
     transition_time: float
-    task_frames: Mapping[str, str]  # Cartesian task -> controlled (model) frame
+    task_frames: Mapping[str, str]  # Cartesian task -> model frame it is sent on (a held tool: its grasp frame)
     task_tools: Mapping[str, str]  # Cartesian task -> tool name ("" = no tool: the frame itself)
-
-    def T_frame_tool(self, task: str) -> np.ndarray:
-        """(4, 4) tool frame of Cartesian ``task`` in its controlled frame (identity without a tool)."""
-        tool = self.task_tools.get(task, "")
-        return self.tools[tool].T_grasp_tool.copy() if tool else np.eye(4)
 
 
 # ---------------------------------------------------------------------------------------- readers
@@ -254,6 +249,10 @@ def task_from_mapping(data, robot: RobotInfo, source: str = "<mapping>") -> Task
     cartesian = set(frames)
     motions = _motions(r, top.get("motion") or {}, cartesian, task_tools, surfaces, actuators)
     followers = _followers(r, top.get("followers") or {}, cartesian, motions)
+    for fname, f in followers.items():  # the offset is given in the leader's model frame; it moves its tool frame
+        tool = task_tools.get(f.leader, "")
+        if tool:
+            followers[fname] = Follower(f.task, f.leader, inverse(tools[tool].T_grasp_tool) @ f.T_leader_follower)
     supervision = _supervision(r, top["supervision"], spec)
     reactions = _reactions(r, top.get("reactions") or {}, spec, motions)
     transition_time = r.number(top.get("transition_time", 0.5), "transition_time", positive=True)
@@ -279,11 +278,7 @@ def _tools(r: _Reader, raw, robot: RobotInfo, actuators) -> dict[str, Tool]:
         if _ARM_OF_HAND[hand] not in actuators:
             raise r.fail(f"{path}.hand", f"the {hand} hand holds {name!r} but {_ARM_OF_HAND[hand]!r} is not in "
                          f"actuators {list(actuators)}")
-        T = r.pose(m["grasp_tcp"], f"{path}.grasp_tcp")
-        if signed_axis_permutation(T[:3, :3]) is None:
-            raise r.fail(f"{path}.grasp_tcp.rpy", "the tool axes must be aligned with the grasp axes (multiples of "
-                         "90 deg) so that the Table 7.1 diagonal stiffness stays diagonal in the grasp frame")
-        out[str(name)] = Tool(str(name), hand, grasp, T)
+        out[str(name)] = Tool(str(name), hand, grasp, r.pose(m["grasp_tcp"], f"{path}.grasp_tcp"))
     return out
 
 
@@ -331,14 +326,14 @@ def _hierarchy(r: _Reader, raw, tools, robot: RobotInfo, actuators):
                     raise r.fail(f"{path}.frame", f"{frame!r} moves the {hand} arm, which is not in actuators "
                                  f"{list(actuators)}")
                 if frame in tools:
-                    t = _to_grasp_frame(t, tools[frame])
+                    t = _on_grasp_frame(t, tools[frame])
                 frames[t["name"]] = t["frame"]
                 task_tools[t["name"]] = frame if frame in tools else ""
             tasks.append(t)
         resolved["levels"].append({"name": lvl.get("name", f"level_{i}"), "tasks": tasks})
     try:
         spec = spec_from_mapping(resolved)
-    except HierarchySpecError as err:  # cannot happen after the first pass unless the permutation breaks
+    except HierarchySpecError as err:  # a tool's tcp_* next to the task's own parameters
         raise r.fail(f"hierarchy.{err.path}", err.problem) from None
     return spec, resolved, frames, task_tools
 
@@ -350,23 +345,14 @@ def _hand_of_frame(frame: str) -> str:
     return ""
 
 
-def _to_grasp_frame(t: dict, tool: Tool) -> dict:
-    """Table 7.1 stiffness/limits along the tool axes -> along the grasp axes (same diagonal values)."""
-    perm, sign = signed_axis_permutation(tool.T_grasp_tool[:3, :3])
-    out = dict(t, frame=tool.grasp_frame)
-    k = list(t.get("stiffness") or [])
-    if len(k) == 6:
-        out["stiffness"] = [k[perm[i]] for i in range(3)] + [k[3 + perm[i]] for i in range(3)]
-    lo, hi = list(t.get("force_min") or []), list(t.get("force_max") or [])
-    if len(lo) == 6 and len(hi) == 6:
-        new_lo, new_hi = [0.0] * 6, [0.0] * 6
-        for block in (0, 3):
-            for i in range(3):
-                j = block + perm[i]
-                a, b = float(lo[j]), float(hi[j])
-                new_lo[block + i], new_hi[block + i] = (a, b) if sign[i] > 0 else (-b, -a)
-        out["force_min"], out["force_max"] = new_lo, new_hi
-    return out
+def _on_grasp_frame(t: dict, tool: Tool) -> dict:
+    """A Cartesian task on a held tool -> on the tool's grasp frame with the tool frame as its tcp
+    (stiffness and limits unchanged: along the tool axes, about the tool's origin)."""
+    qx, qy, qz, qw = (float(v) for v in matrix_to_quat(tool.T_grasp_tool[:3, :3]))
+    x, y, z = (float(v) for v in tool.T_grasp_tool[:3, 3])
+    params = {**dict(t.get("parameters") or {}), "tcp_x": x, "tcp_y": y, "tcp_z": z,
+              "tcp_qx": qx, "tcp_qy": qy, "tcp_qz": qz, "tcp_qw": qw}
+    return dict(t, frame=tool.grasp_frame, parameters=params)
 
 
 def _motions(r: _Reader, raw, cartesian, task_tools, surfaces, actuators) -> dict[str, Motion]:

@@ -13,9 +13,8 @@ A task executes in four phases, each sent to the controller as one trajectory pe
 Every straight segment follows a minimum-jerk profile s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 (zero
 velocity and acceleration at both ends); a stroke is one profile over its arc length, so its mean
 speed is ``speed`` and its peak speed 1.875 ``speed``. The samples are tool-frame poses in the
-world; the controller acts on the hand's grasp frame, so each sample is converted with the constant
-grasp-to-tool transform, T_world_grasp = T_world_tool T_grasp_tool^-1, and velocities of the
-controlled frame are differentiated from the sampled positions.
+world, which is what the controller acts on (a held tool is the ``tcp`` of its Cartesian task);
+velocities are differentiated from the sampled positions.
 """
 
 from __future__ import annotations
@@ -223,7 +222,7 @@ def plan_phase(task: TaskDefinition, phase: str, start_poses: Mapping[str, np.nd
     """Trajectories of every moving (and following) Cartesian task for ``phase``.
 
     Args:
-        start_poses: controlled-frame poses T_world_frame (4, 4) of the motion tasks at the phase
+        start_poses: tool-frame poses T_world_tool (4, 4) of the motion tasks at the phase
             start (only the approach uses them; the other phases start where the previous ended).
         alternative: index of the approach alternative (re-planned approach after a local minimum).
     """
@@ -232,14 +231,13 @@ def plan_phase(task: TaskDefinition, phase: str, start_poses: Mapping[str, np.nd
     trajs: dict[str, FrameTrajectory] = {}
     for name, motion in task.motions.items():
         planner = StrokePlanner(task, motion)
-        T_frame_tool = task.T_frame_tool(name)
         if phase == "approach":
             if name not in start_poses:
                 raise PlanningError(f"no start pose for Cartesian task {name!r}")
-            path = planner.approach(start_poses[name] @ T_frame_tool, alternative)
+            path = planner.approach(start_poses[name], alternative)
         else:
             path = getattr(planner, phase)()
-        trajs[name] = frame_trajectory(name, path, T_frame_tool)
+        trajs[name] = frame_trajectory(name, path, np.eye(4))
     for name, f in task.followers.items():
         trajs[name] = follow(name, trajs[f.leader], f.T_leader_follower)
         if phase == "approach" and name in start_poses:  # blend in from where the follower is

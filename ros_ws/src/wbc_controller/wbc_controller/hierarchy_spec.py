@@ -30,7 +30,11 @@ class HierarchySpecError(ValueError):
 
 # type -> (allowed parameter keys with defaults, needs frame, stiffness sizes allowed, limit size)
 TASK_TYPES: dict[str, dict] = {
-    "cartesian_impedance": {"params": {}, "frame": True, "stiffness": (0, 6), "limits": (0, 6)},
+    # tcp_*: a held tool's frame in ``frame`` (position [m], unit quaternion); stiffness and limits
+    # are then along the tool axes, about the tool's origin (Table 7.1)
+    "cartesian_impedance": {"params": {"tcp_x": 0.0, "tcp_y": 0.0, "tcp_z": 0.0, "tcp_qx": 0.0, "tcp_qy": 0.0,
+                                       "tcp_qz": 0.0, "tcp_qw": 1.0},
+                            "frame": True, "stiffness": (0, 6), "limits": (0, 6)},
     "joint_impedance": {"params": {}, "frame": False, "stiffness": None, "limits": (0,)},
     "end_stops": {"params": {"margin": 0.1}, "frame": False, "stiffness": (0, 1), "limits": (0,)},
     "manipulability": {"params": {"threshold": 0.05, "gain": 50.0}, "frame": True, "stiffness": (0,), "limits": (0,)},

@@ -131,6 +131,17 @@ class ControllerConfig:
                 raise ConfigError(f"torque_limit.{name}", f"must be finite and > 0, got {v!r}")
 
 
+def _tcp_parameter(p: dict, name: str) -> pin.SE3 | None:
+    """The held tool's frame in the task frame from ``tcp_x, tcp_y, tcp_z`` [m] and the unit quaternion
+    ``tcp_qx, tcp_qy, tcp_qz, tcp_qw`` of a cartesian_impedance task (None without them)."""
+    if not any(k.startswith("tcp_") for k in p):
+        return None
+    q = np.array([p.get("tcp_qx", 0.0), p.get("tcp_qy", 0.0), p.get("tcp_qz", 0.0), p.get("tcp_qw", 1.0)])
+    if abs(np.linalg.norm(q) - 1.0) > 1e-6:
+        raise ConfigError(f"{name}.parameters.tcp_q*", f"(qx, qy, qz, qw) = {q.tolist()} is not a unit quaternion")
+    return pin.XYZQUATToSE3(np.array([p.get("tcp_x", 0.0), p.get("tcp_y", 0.0), p.get("tcp_z", 0.0), *q]))
+
+
 @dataclass(frozen=True)
 class TaskReport:
     name: str
@@ -255,7 +266,8 @@ class WholeBodyController:
             if t.force_min:
                 lo, hi = np.array(t.force_min), np.array(t.force_max)
                 limits = (np.stack([lo[:3], hi[:3]], axis=1), np.stack([lo[3:], hi[3:]], axis=1))
-            return CartesianImpedance(r, t.frame, k[:3], k[3:], xi, limits[0], limits[1], name=t.name)
+            return CartesianImpedance(r, t.frame, k[:3], k[3:], xi, limits[0], limits[1], name=t.name,
+                                      tcp=_tcp_parameter(p, t.name))
         if t.type == "joint_impedance":
             k = t.stiffness[0] if len(t.stiffness) == 1 else (np.array(t.stiffness) if t.stiffness else 50.0)
             return JointImpedance(r, joints or "all", k, xi, name=t.name)
@@ -495,7 +507,7 @@ class WholeBodyController:
                 tasks.append(TaskReport(spec.name, spec.type, i, act, float(e.error_norm), float(e.potential),
                                         float(ratios[i])))
                 if isinstance(obj, CartesianImpedance):
-                    tool_poses[spec.name] = state.frame_pose(obj.frame_id)
+                    tool_poses[spec.name] = obj.pose(state)
                     tool_wrenches[spec.name] = np.array(e.F)
         reports = [self._storage_report(self._active.spec.levels[i].name, T, V, t, rate)
                    for i, (T, V, rate) in enumerate(storages)]

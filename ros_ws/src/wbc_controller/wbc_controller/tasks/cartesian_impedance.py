@@ -22,6 +22,10 @@ velocity (Table 7.1, e.g. window wiper x in [-inf, +10] N).  Damping: double dia
 the reflected inertia (J M^-1 J^T)^-1 and the nominal stiffness (3.23), in the diagonal-stiffness
 form of ``DiagonalStiffnessDamping`` (one symmetric 6x6 eigendecomposition per cycle).
 The Jacobian is one 6x6 product J = T J_local with T = [[I, [e_p]x], [0, Jlog3]].
+
+A held tool (Table 7.1: stiffness and limits along the TOOL axes, about the tool's origin) is a
+constant ``tcp`` transform of the tool frame in the model frame: the task then controls
+oMt = oMf tcp, with the LOCAL twist of the tool frame Ad(tcp^-1) J_local(f).
 """
 
 from __future__ import annotations
@@ -80,6 +84,7 @@ class CartesianImpedance(Task):
             +-inf allowed, in the tool frame.
         torque_limits: same for the torques [Nm].
         name: task name.
+        tcp: pose of the controlled tool frame in ``frame`` (a held tool); None = ``frame`` itself.
     """
 
     def __init__(
@@ -92,10 +97,17 @@ class CartesianImpedance(Task):
         force_limits=None,
         torque_limits=None,
         name: str | None = None,
+        tcp: pin.SE3 | None = None,
     ) -> None:
         self.name = name or f"cartesian_{frame}"
         self.robot = robot
         self.frame_id = robot.frame_id(frame, key=f"{self.name}.frame")
+        if tcp is not None and not (np.all(np.isfinite(tcp.homogeneous))
+                                    and np.allclose(tcp.rotation.T @ tcp.rotation, np.eye(3), atol=1e-9)
+                                    and np.linalg.det(tcp.rotation) > 0.0):
+            raise ConfigError(f"{self.name}.tcp", f"expected a finite rigid transform, got {tcp}")
+        self.tcp = None if tcp is None or tcp.isIdentity(1e-15) else pin.SE3(tcp)
+        self._Ad_tcp_inv = None if self.tcp is None else self.tcp.inverse().action  # LOCAL twist f -> tool
         kt = as_vector(stiffness_translation, 3, f"{self.name}.stiffness_translation")
         kr = as_vector(stiffness_rotation, 3, f"{self.name}.stiffness_rotation")
         if np.any(kt <= 0.0) or np.any(kr <= 0.0):
@@ -124,9 +136,14 @@ class CartesianImpedance(Task):
         """Set the desired tool pose (copied in)."""
         self._target = pin.SE3(transform_world_target)
 
+    def pose(self, state: RobotState) -> pin.SE3:
+        """World pose of the controlled (tool) frame at ``state`` (a copy)."""
+        oMf = state.frame_pose(self.frame_id)
+        return oMf if self.tcp is None else oMf * self.tcp
+
     def set_target_from_state(self, state: RobotState) -> None:
         """Desired pose = current pose (zero error)."""
-        self._target = state.frame_pose(self.frame_id)
+        self._target = self.pose(state)
 
     def error(self, oMf: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
         """(e_p [m] in the tool frame, relative rotation R_des^T R)."""
@@ -135,11 +152,14 @@ class CartesianImpedance(Task):
         return e_p, self._target.rotation.T @ R
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
-        rel = self._target.actInv(state.data.oMf[self.frame_id])  # (R_des^T R, R_des^T (p - p_des))
+        oMf = state.data.oMf[self.frame_id]
+        rel = self._target.actInv(oMf if self.tcp is None else oMf * self.tcp)  # (R_des^T R, R_des^T (p - p_des))
         R_e = rel.rotation
         e_p = rel.translation.dot(R_e)  # R_e^T R_des^T (p - p_des) = R^T (p - p_des)
         e_r = pin.log3(R_e)
         Jl = state.frame_jacobian(self.frame_id, LOCAL)  # (6, n): v, w in the tool frame
+        if self._Ad_tcp_inv is not None:
+            Jl = self._Ad_tcp_inv.dot(Jl)  # the held tool's frame
         ex, ey, ez = e_p.tolist()
         T = self._T0.copy()
         T[0, 4], T[0, 5], T[1, 3], T[1, 5], T[2, 3], T[2, 4] = -ez, ey, ez, -ex, -ey, ex  # [e_p]x
