@@ -23,12 +23,19 @@ def sim_args(mode: str, **params) -> list[str]:
 
 def test_lockstep_gravity_compensation_holds_the_tools(launch, graph):
     from geometry_msgs.msg import PoseStamped
+    from sensor_msgs.msg import JointState
 
-    ctrl = GravityController(graph)
+    ctrl = GravityController(graph, answering=False)
     poses = {"left": [], "right": []}
     for side in poses:
         graph.node.create_subscription(PoseStamped, f"/tool_poses/{side}", poses[side].append, 50)
-    proc = start_sim(launch, graph, *sim_args("lockstep", aux_decimation=10))
+    waiting: list = []
+    graph.node.create_subscription(JointState, "/joint_states", waiting.append, 100)
+    proc = start_sim(launch, graph, *sim_args("lockstep", aux_decimation=10, lockstep_timeout=0.2))
+    # no controller yet: far beyond lockstep_timeout, physics waits at the first state (published again)
+    graph.spin_until(lambda: len(waiting) >= 10, 30.0, "the first state, repeated")
+    assert {stamp_s(m.header.stamp) for m in waiting} == {0.0}
+    ctrl.start()
     graph.spin_until(lambda: len(ctrl.states) >= 5001, 120.0, "5 s of lockstep sim time")
 
     times = np.array([stamp_s(m.header.stamp) for m in ctrl.states])

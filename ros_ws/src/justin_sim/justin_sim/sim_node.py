@@ -19,8 +19,8 @@ if within ``grasp_distance``; the failure message says why not), /{left,right}_h
 Modes: ``realtime`` paces physics by the wall clock; ``lockstep`` publishes the state of step k
 and waits (at most ``lockstep_timeout`` of wall time) for the effort command stamped with that
 state's time before it steps, so a controller node in the loop makes runs deterministic. Until the
-first command arrives, the waiting state is published again every 0.1 s (DDS discovery may not be
-complete when the first one goes out). In both modes all callbacks (commands, services) run in the
+first command arrives, physics waits and the first state is published again every 0.1 s (DDS
+discovery may not be complete when the first one goes out). In both modes all callbacks (commands, services) run in the
 one thread that steps, between two physics steps.
 
 With ``render.output_dir`` set, the scene is rendered offscreen to PNG frames and an animated GIF
@@ -362,7 +362,10 @@ class SimNode(Node):
             self._run_realtime(executor)
 
     def _run_lockstep(self, executor: SingleThreadedExecutor) -> None:
-        connected = False  # until the first command arrives, a state may find no subscriber yet
+        # Until the first command arrives the first state is published again and again and physics
+        # waits (a controller may be discovered seconds late: Fast DDS re-announces every 3 s); from
+        # then on a missing command is waited for at most lockstep_timeout.
+        connected = False
         while rclpy.ok(context=self.context):
             self.publish_state()
             t_state = self.sim.time
@@ -373,13 +376,13 @@ class SimNode(Node):
                     connected = True
                     break
                 now = time.monotonic()
-                if now >= deadline:
+                if connected and now >= deadline:
                     self._lockstep_missed += 1
                     break
                 if not connected and now >= republish:
                     self.publish_state()  # the same state again, for a controller that joined late
                     republish = now + LOCKSTEP_REPUBLISH_PERIOD
-                executor.spin_once(timeout_sec=min(deadline - now, 0.02))
+                executor.spin_once(timeout_sec=min(deadline - now, 0.02) if connected else 0.02)
             self.step()
 
     def _run_realtime(self, executor: SingleThreadedExecutor) -> None:
