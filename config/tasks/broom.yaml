@@ -29,6 +29,8 @@ hierarchy:                                   # Table 7.1 order
     - name: safety
       tasks:
         - {name: self_collision, type: self_collision, damping_ratio: [1.0], parameters: {d0: 0.1, f_max: 50.0}}
+        - {name: platform_collision, type: platform_collision, damping_ratio: [1.0],   # base off the table and
+           parameters: {d0: 0.2, f_max: 200.0}}                                       # window (environment.yaml)
     - name: posture_and_limits
       tasks:
         - {name: posture, type: joint_impedance,

@@ -26,6 +26,8 @@ hierarchy:                                   # wbc_controller hierarchy schema; 
     - name: safety
       tasks:
         - {name: self_collision, type: self_collision, damping_ratio: [1.0], parameters: {d0: 0.1, f_max: 50.0}}
+        - {name: platform_collision, type: platform_collision, damping_ratio: [1.0],   # base off the table and
+           parameters: {d0: 0.2, f_max: 200.0}}                                       # window (environment.yaml)
     - name: singularity
       tasks:
         - {name: right_arm_singularity, type: manipulability, frame: right_tcp,
