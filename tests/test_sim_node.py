@@ -22,6 +22,7 @@ def sim_args(mode: str, **params) -> list[str]:
 
 
 def test_lockstep_gravity_compensation_holds_the_tools(launch, graph):
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from geometry_msgs.msg import PoseStamped
     from sensor_msgs.msg import JointState
 
@@ -29,18 +30,23 @@ def test_lockstep_gravity_compensation_holds_the_tools(launch, graph):
     poses = {"left": [], "right": []}
     for side in poses:
         graph.node.create_subscription(PoseStamped, f"/tool_poses/{side}", poses[side].append, 50)
-    waiting: list = []
+    waiting, diags = [], []
     graph.node.create_subscription(JointState, "/joint_states", waiting.append, 100)
-    proc = start_sim(launch, graph, *sim_args("lockstep", aux_decimation=10, lockstep_timeout=0.2))
+    graph.node.create_subscription(DiagnosticArray, "/diagnostics", diags.append, 100)
+    proc = start_sim(launch, graph, *sim_args("lockstep", aux_decimation=10, lockstep_timeout=0.2,
+                                              diagnostics_period=0.1))
     # no controller yet: far beyond lockstep_timeout, physics waits at the first state (published again)
-    graph.spin_until(lambda: len(waiting) >= 10, 30.0, "the first state, repeated")
+    graph.spin_until(lambda: len(waiting) >= 10 and diags, 30.0, "the first state, repeated")
     assert {stamp_s(m.header.stamp) for m in waiting} == {0.0}
+    assert {(d.status[0].level, d.status[0].message) for d in diags} == {
+        (DiagnosticStatus.WARN, "lockstep: waiting for the first joint effort command")}
     ctrl.start()
     graph.spin_until(lambda: len(ctrl.states) >= 5001, 120.0, "5 s of lockstep sim time")
 
     times = np.array([stamp_s(m.header.stamp) for m in ctrl.states])
     # lockstep: every step answered in time, so consecutive states are exactly one step apart
     np.testing.assert_allclose(np.diff(times[:5001]), 0.001, atol=1e-9)
+    assert "waiting" not in diags[-1].status[0].message  # running (this stand-in sends no /cmd_vel: ERROR)
     for side, msgs in poses.items():
         p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in msgs
                       if stamp_s(m.header.stamp) <= 5.0 + 1e-9])

@@ -159,6 +159,7 @@ class SimNode(Node):
         self._rejected: dict[str, int] = {}
         self._last_rejection = ""
         self._lockstep_missed = 0
+        self._waiting_for_controller = False  # lockstep, before the first command
         self._released_stamp: float | None = None
         self._publish_count = 0
         self._js = JointState(name=list(self.sim.joint_names))
@@ -315,7 +316,9 @@ class SimNode(Node):
         st = self.sim.stats
         s = self.sim.state(include_tools=False)
         level, message = DiagnosticStatus.OK, "running"
-        if s.torque_timed_out or s.twist_timed_out:
+        if self._waiting_for_controller:  # lockstep before the first command: physics waits, nothing moves
+            level, message = DiagnosticStatus.WARN, "lockstep: waiting for the first joint effort command"
+        elif s.torque_timed_out or s.twist_timed_out:
             level = DiagnosticStatus.ERROR
             parts = []
             if s.torque_timed_out:
@@ -366,6 +369,7 @@ class SimNode(Node):
         # waits (a controller may be discovered seconds late: Fast DDS re-announces every 3 s); from
         # then on a missing command is waited for at most lockstep_timeout.
         connected = False
+        self._waiting_for_controller = True
         while rclpy.ok(context=self.context):
             self.publish_state()
             t_state = self.sim.time
@@ -374,6 +378,7 @@ class SimNode(Node):
             while rclpy.ok(context=self.context):
                 if self._released_stamp is not None and abs(self._released_stamp - t_state) < 0.5e-6:
                     connected = True
+                    self._waiting_for_controller = False
                     break
                 now = time.monotonic()
                 if connected and now >= deadline:
