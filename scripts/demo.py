@@ -108,12 +108,12 @@ def main() -> int:
     except (TimeoutError, RuntimeError) as err:
         reason = str(err)
     finally:
+        bag_line = ""
+        if recorder is not None:  # first, so the bag ends with the task, not with the shutdown (whose
+            recorder.stop()  # watchdog holds would read as errors); SIGINT: the recorder closes its bag
+            bag_line = next((ln for ln in recorder.output().splitlines() if ln.startswith("bag: ")), "")
         for proc in reversed(procs):
             proc.stop(timeout=120.0 if args.render else 5.0)  # the simulator finishes its frames and GIF
-        bag_line = ""
-        if recorder is not None:
-            recorder.stop()  # SIGINT: the recorder closes its bag
-            bag_line = next((ln for ln in recorder.output().splitlines() if ln.startswith("bag: ")), "")
         graph.close()
     print(f"\nresult: {'SUCCESS' if success else 'FAILED'}: {reason}")
     if bag_line:
