@@ -182,6 +182,9 @@ def test_a_tool_given_as_tcp_parameters_is_the_controlled_and_reported_frame():
                                                                                   math.sqrt(0.5)]))
     assert out.tool_poses["wiper"].isApprox(T, 1e-9)
     np.testing.assert_allclose(T.rotation[:, 0], ctl.robot.state(y).frame_pose("right_grasp").rotation[:, 2], atol=1e-9)
+    rounded = {**tool, "tcp_qy": -0.7071068, "tcp_qw": 0.7071068}  # as written in a YAML file: |q| = 1 + 2e-8
+    ctl.set_hierarchy(spec_from_mapping({"name": "rounded", "levels": [{"tasks": [
+        {"name": "wiper", "type": "cartesian_impedance", "frame": "right_grasp", "parameters": rounded}]}]}), 0.0)
     bad = spec_from_mapping({"name": "bad", "levels": [{"tasks": [
         {"name": "wiper", "type": "cartesian_impedance", "frame": "right_grasp", "parameters": {**tool, "tcp_qw": 0.9}}]}]})
     with pytest.raises(HierarchySpecError, match=r"levels\[0\]\.tasks\[0\].*tcp_q.*not a unit quaternion"):

@@ -139,6 +139,7 @@ def _tcp_parameter(p: dict, name: str) -> pin.SE3 | None:
     q = np.array([p.get("tcp_qx", 0.0), p.get("tcp_qy", 0.0), p.get("tcp_qz", 0.0), p.get("tcp_qw", 1.0)])
     if abs(np.linalg.norm(q) - 1.0) > 1e-6:
         raise ConfigError(f"{name}.parameters.tcp_q*", f"(qx, qy, qz, qw) = {q.tolist()} is not a unit quaternion")
+    q /= np.linalg.norm(q)  # rounding in the message (YAML, KeyValue strings) must not skew the rotation
     return pin.XYZQUATToSE3(np.array([p.get("tcp_x", 0.0), p.get("tcp_y", 0.0), p.get("tcp_z", 0.0), *q]))
 
 
