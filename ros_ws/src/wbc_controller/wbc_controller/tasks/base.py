@@ -15,6 +15,7 @@ import numpy as np
 from ..damping import damping_matrix_from_mobility
 from ..model.errors import ConfigError
 from ..model.state import RobotState
+from ..readonly_arrays import ones as ones_readonly
 
 
 @dataclass(frozen=True)
@@ -136,6 +137,39 @@ def repulsive_potential(d: np.ndarray, d0: float, f_max: float) -> tuple[np.ndar
     cs = c * s
     F = cs * s
     return F * s / 3.0, F, 2.0 * cs
+
+
+def empty_rows_evaluation(name: str, n: int) -> TaskEvaluation:
+    """A constant, read-only evaluation with no rows (a distance task with no pair inside d0)."""
+    z = [np.zeros(0), np.zeros((0, n)), np.zeros(n), np.zeros((0, 0))]
+    for a in z:
+        a.setflags(write=False)
+    return TaskEvaluation(name, z[0], z[1], z[0], z[0], z[2], 0.0, float("inf"), z[3], z[3], ones_readonly(0))
+
+
+def distance_rows_evaluation(name: str, x: np.ndarray, J: np.ndarray, w: np.ndarray, y_dot: np.ndarray,
+                             d0: float, c: float, two_xi: float) -> TaskEvaluation:
+    """Rows of distances x < d0 (read-only, (k,)) with d_dot = J y_dot (read-only J (k, n)) and
+    w = 1/m the inverse reflected mass of each row (3.20), in the cubic field (3.8), (3.10) with
+    c = F_max / d0^2: F = F_sca(d) - c_i d_dot, c_i = 2 xi sqrt(k m) (closed form of (3.23) for the
+    local stiffness (3.22)), tau = J^T F (3.24); a row whose points cannot move along it gets no
+    damping.  Shared by the self-collision and the platform collision avoidance."""
+    k = x.size
+    sgap = d0 - x
+    cs = c * sgap
+    F_sca = cs * sgap
+    k_loc = 2.0 * cs
+    # a row whose points cannot move along it (w = 0): nothing to damp
+    cd = two_xi * (np.sqrt(k_loc / w) if min(w.tolist()) > 0.0
+                   else np.sqrt(np.divide(k_loc, w, out=np.zeros(k), where=w > 0.0)))
+    x_dot = J.dot(y_dot)
+    F = F_sca - cd * x_dot
+    tau = F.dot(J)
+    (K, D), act = diag_pair_readonly(k_loc, cd), ones_readonly(k)
+    for a in (x_dot, F, tau):
+        a.setflags(write=False)
+    return new_evaluation(name, x, J, x_dot, F, tau, float(F_sca.dot(sgap)) / 3.0,  # sum of (3.8)
+                          min(x.tolist()), K, D, act)  # error_norm: the closest distance [m]
 
 
 def diag_matrix(values) -> np.ndarray:

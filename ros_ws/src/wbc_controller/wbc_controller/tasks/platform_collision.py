@@ -30,8 +30,7 @@ from ..environment import Obstacle
 from ..model.errors import ConfigError, GeometryNotFound
 from ..model.robot_model import RobotModel
 from ..model.state import _CROSS, RobotState
-from ..readonly_arrays import ones as ones_readonly
-from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation
+from .base import Task, TaskEvaluation, check_positive, distance_rows_evaluation, empty_rows_evaluation, row_mobility
 
 
 class PlatformCollisionAvoidance(Task):
@@ -86,10 +85,7 @@ class PlatformCollisionAvoidance(Task):
                             for k in range(len(gm.collisionPairs))]
         self._c = self.f_max / (self.d0 * self.d0)
         self.last_pairs: list[tuple[str, str]] = []  # the pairs inside d0 at the last evaluation
-        z = [np.zeros(0), np.zeros((0, robot.nv)), np.zeros(robot.nv), np.zeros((0, 0))]
-        for a in z:
-            a.setflags(write=False)
-        self._empty = TaskEvaluation(name, z[0], z[1], z[0], z[0], z[2], 0.0, float("inf"), z[3], z[3], ones_readonly(0))
+        self._empty = empty_rows_evaluation(name, robot.nv)  # no pair inside d0
 
     def distances(self, state: RobotState) -> list:
         """coal DistanceResults of every platform-obstacle pair at ``state`` (one C++ call)."""
@@ -127,17 +123,7 @@ class PlatformCollisionAvoidance(Task):
             J = -Ce.dot(state.joint_jacobian_world(joints[0]))
         else:
             J = -np.array([c.dot(state.joint_jacobian_world(j)) for c, j in zip(Ce, joints)])
-        sgap = d0 - x
-        cs = self._c * sgap
-        F_sca = cs * sgap  # (3.10)
-        k_loc = 2.0 * cs  # (3.22)
-        w = (J.dot(state.M_inv) * J).sum(axis=1)  # 1/m (3.20)
-        c = 2.0 * self.xi * np.sqrt(np.divide(k_loc, w, out=np.zeros_like(w), where=w > 0.0))  # (3.23)
-        x_dot = J.dot(state.y_dot)
-        F = F_sca - c * x_dot
-        tau = F.dot(J)  # (3.24)
-        K, D = diag_pair_readonly(k_loc, c)
-        for a in (x, J, x_dot, F, tau):
-            a.setflags(write=False)
-        return new_evaluation(self.name, x, J, x_dot, F, tau, float(F_sca.dot(sgap)) / 3.0,  # sum of (3.8)
-                              float(x.min()), K, D, ones_readonly(len(inside)))
+        x.setflags(write=False)
+        J.setflags(write=False)
+        return distance_rows_evaluation(self.name, x, J, row_mobility(J, state.M_inv), state.y_dot, d0, self._c,
+                                        2.0 * self.xi)  # row_mobility: 1/m (3.20)

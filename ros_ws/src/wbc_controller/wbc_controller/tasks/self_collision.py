@@ -25,8 +25,7 @@ import numpy as np
 from ..damping import check_damping_ratio
 from ..model.robot_model import RobotModel
 from ..model.state import RobotState
-from ..readonly_arrays import ones as ones_readonly
-from .base import Task, TaskEvaluation, check_positive, diag_pair_readonly, new_evaluation
+from .base import Task, TaskEvaluation, check_positive, distance_rows_evaluation, empty_rows_evaluation
 
 
 class SelfCollisionAvoidance(Task):
@@ -52,12 +51,7 @@ class SelfCollisionAvoidance(Task):
         self.f_max = check_positive(f_max, f"{name}.f_max")
         self.xi = check_damping_ratio(damping_ratio, f"{name}.damping_ratio")
         self.last_pair_index = np.zeros(0, dtype=int)
-        n = robot.nv
-        z = [np.zeros(0), np.zeros((0, n)), np.zeros(0), np.zeros(0), np.zeros(n), np.zeros((0, 0)), np.zeros((0, 0))]
-        for a in z:
-            a.setflags(write=False)
-        # no pair inside d0: a constant, read-only empty evaluation
-        self._empty = TaskEvaluation(name, z[0], z[1], z[2], z[3], z[4], 0.0, float("inf"), z[5], z[6], ones_readonly(0))
+        self._empty = empty_rows_evaluation(name, robot.nv)  # no pair inside d0
         robot.request_collision_distance(self.d0)  # one shared narrow phase per cycle
         self._c = self.f_max / (self.d0 * self.d0)
         self._two_xi = 2.0 * self.xi
@@ -70,37 +64,7 @@ class SelfCollisionAvoidance(Task):
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         cd, J, w = state.collision_rows(self.d0)  # J_d = J_j - J_i (3.18), w = 1/m_i + 1/m_j (3.20)
         self.last_pair_index = cd.pair_index
-        k = cd.distance.size
-        if k == 0:
+        if cd.distance.size == 0:
             return self._empty
-        # (3.8), (3.10), (3.22) (as repulsive_potential; all k pairs have d < d0)
-        x = cd.distance  # read-only already
-        sgap = self.d0 - x
-        cs = self._c * sgap
-        F_sca = cs * sgap
-        k_loc = 2.0 * cs
-        # closed form of (3.23) for (3.13), (3.22): c = 2 xi sqrt(k mu) = pair_damping(m_i, m_j, k, xi)
-        if min(w.tolist()) > 0.0:
-            c = self._two_xi * np.sqrt(k_loc / w)
-        else:  # a pair whose points cannot move along e: nothing to damp (mobility_damping)
-            c = self._two_xi * np.sqrt(np.divide(k_loc, w, out=np.zeros(k), where=w > 0.0))
-        x_dot = J.dot(state.y_dot)
-        F = F_sca - c * x_dot
-        tau = F.dot(J)  # (3.24) = J_d^T F
-        (K, D), act = diag_pair_readonly(k_loc, c), ones_readonly(k)
-        for a in (x_dot, F, tau):
-            a.setflags(write=False)
-        xl = x.tolist()
-        return new_evaluation(
-            self.name,
-            x,
-            J,
-            x_dot,
-            F,
-            tau,
-            float(F_sca.dot(sgap)) / 3.0,  # sum of (3.8)
-            min(xl),  # closest distance [m]
-            K,
-            D,
-            act,
-        )
+        # (3.8), (3.10), (3.22), (3.23) with mu = m_i m_j / (m_i + m_j): all pairs have d < d0
+        return distance_rows_evaluation(self.name, cd.distance, J, w, state.y_dot, self.d0, self._c, self._two_xi)
