@@ -368,7 +368,6 @@ class SimNode(Node):
         # Until the first command arrives the first state is published again and again and physics
         # waits (a controller may be discovered seconds late: Fast DDS re-announces every 3 s); from
         # then on a missing command is waited for at most lockstep_timeout.
-        connected = False
         self._waiting_for_controller = True
         while rclpy.ok(context=self.context):
             self.publish_state()
@@ -377,17 +376,17 @@ class SimNode(Node):
             deadline, republish = now + self.lockstep_timeout, now + LOCKSTEP_REPUBLISH_PERIOD
             while rclpy.ok(context=self.context):
                 if self._released_stamp is not None and abs(self._released_stamp - t_state) < 0.5e-6:
-                    connected = True
                     self._waiting_for_controller = False
                     break
                 now = time.monotonic()
-                if connected and now >= deadline:
+                waiting = self._waiting_for_controller
+                if not waiting and now >= deadline:
                     self._lockstep_missed += 1
                     break
-                if not connected and now >= republish:
+                if waiting and now >= republish:
                     self.publish_state()  # the same state again, for a controller that joined late
                     republish = now + LOCKSTEP_REPUBLISH_PERIOD
-                executor.spin_once(timeout_sec=min(deadline - now, 0.02) if connected else 0.02)
+                executor.spin_once(timeout_sec=0.02 if waiting else min(deadline - now, 0.02))
             self.step()
 
     def _run_realtime(self, executor: SingleThreadedExecutor) -> None:
