@@ -25,7 +25,7 @@ from .model.errors import ConfigError
 
 @dataclass(frozen=True)
 class Obstacle:
-    """A static box in the odometry frame."""
+    """A static box in the odometry frame (errors name the field; the loader adds the key path)."""
 
     name: str
     extents: tuple[float, float, float]  # full side lengths [m]
@@ -38,11 +38,11 @@ class Obstacle:
         for key, n in (("extents", 3), ("position", 3)):
             v = getattr(self, key)
             if len(v) != n or not all(isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x) for x in v):
-                raise ConfigError(f"{self.name}.{key}", f"expected {n} finite numbers, got {list(v)!r}")
+                raise ConfigError(key, f"expected {n} finite numbers, got {list(v)!r}")
         if min(self.extents) <= 0.0:
-            raise ConfigError(f"{self.name}.extents", f"side lengths must be > 0, got {list(self.extents)}")
+            raise ConfigError("extents", f"side lengths must be > 0, got {list(self.extents)}")
         if not (isinstance(self.yaw, (int, float)) and math.isfinite(self.yaw)):
-            raise ConfigError(f"{self.name}.yaw", f"expected a finite number, got {self.yaw!r}")
+            raise ConfigError("yaw", f"expected a finite number, got {self.yaw!r}")
 
 
 _OBSTACLE_KEYS = ("name", "extents", "position", "yaw")
@@ -74,7 +74,7 @@ def obstacles_from_mapping(data, source: str = "environment") -> tuple[Obstacle,
         try:
             ob = Obstacle(str(o["name"]), tuple(o["extents"]), tuple(o["position"]), o.get("yaw", 0.0))
         except ConfigError as err:
-            raise ConfigError(f"{path}.{err.key.split('.')[-1]}", str(err).split(": ", 1)[1]) from None
+            raise ConfigError(f"{path}.{err.key}", err.problem) from None
         if ob.name in names:
             raise ConfigError(f"{path}.name", f"duplicate obstacle name {ob.name!r}")
         names.add(ob.name)

@@ -18,11 +18,13 @@ class ConfigError(ModelError, ValueError):
 
     Attributes:
         key: dotted path of the offending key, e.g. ``"robot.base.type"``.
+        problem: the message without the key path.
         choices: the valid alternatives, if the set is finite.
     """
 
     def __init__(self, key: str, message: str, choices: Iterable[str] | None = None) -> None:
         self.key = key
+        self.problem = message
         self.choices = tuple(choices) if choices is not None else None
         text = f"{key}: {message}"
         if self.choices is not None:

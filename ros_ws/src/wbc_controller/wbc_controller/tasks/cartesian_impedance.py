@@ -145,12 +145,6 @@ class CartesianImpedance(Task):
         """Desired pose = current pose (zero error)."""
         self._target = self.pose(state)
 
-    def error(self, oMf: pin.SE3) -> tuple[np.ndarray, np.ndarray]:
-        """(e_p [m] in the tool frame, relative rotation R_des^T R)."""
-        R = oMf.rotation
-        e_p = R.T @ (oMf.translation - self._target.translation)
-        return e_p, self._target.rotation.T @ R
-
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         oMf = state.data.oMf[self.frame_id]
         rel = self._target.actInv(oMf if self.tcp is None else oMf * self.tcp)  # (R_des^T R, R_des^T (p - p_des))
