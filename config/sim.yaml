@@ -31,5 +31,6 @@ justin_sim:
     diagnostics_period: 0.25     # /diagnostics period [s wall]
     odom_frame: odom
     base_frame: base_link
+    initial_positions: [""]      # e.g. ["right_arm_6:0.4"]: set before the first step, then the tools attach
     attach_tools: [""]           # e.g. ["right:wiper"]
     grasp_distance: 0.05         # /{side}_hand/grasp reaches objects this close [m]

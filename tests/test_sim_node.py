@@ -151,3 +151,32 @@ def test_malformed_commands_are_rejected_with_diagnostics(launch, graph):
     assert stamp_s(clock[-1].clock) > t0 + 0.2
     assert proc.running
     assert _diag_values(diags[-1])["mujoco_warnings"] == "0"
+
+
+def test_initial_positions_set_the_start_pose_before_the_tools_attach(launch, graph):
+    """config/sim_broom.yaml: the arms start in the sweeping pose (joint states = the file's values), the broom
+    is welded there (its head 12 cm above the floor, 1.05 m in front), and a bad entry ends the node naming it."""
+    import yaml
+    from geometry_msgs.msg import PoseStamped
+    from ros_graph import REPO_ROOT, entry_script
+    from sensor_msgs.msg import JointState
+
+    params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
+    expected = {n: float(v) for n, _, v in (item.partition(":") for item in params["initial_positions"])}
+    states, tools = [], []
+    graph.node.create_subscription(JointState, "/joint_states", states.append, 10)
+    graph.node.create_subscription(PoseStamped, "/tool_poses/right", tools.append, 10)
+    proc = start_sim(launch, graph, "--ros-args", "--params-file", str(REPO_ROOT / "config" / "sim.yaml"),
+                     "--params-file", str(REPO_ROOT / "config" / "sim_broom.yaml"), "-p", "mode:=lockstep")
+    graph.spin_until(lambda: states and tools, 30.0, "the first state and tool pose")
+    position = dict(zip(states[0].name, states[0].position))
+    for name, value in expected.items():
+        assert position[name] == pytest.approx(value, abs=1e-9), name
+    p = tools[0].pose.position
+    np.testing.assert_allclose([p.x, p.y, p.z], [1.05, 0.0, 0.12], atol=2e-3)  # the broom head, held
+    proc.stop()
+
+    bad = launch(entry_script("justin_sim", "sim_node"), "--ros-args", "-p", "initial_positions:=['right_arm_9:0.1']")
+    graph.spin_until(lambda: not bad.running, 60.0, "the simulator to exit")
+    assert bad.proc.returncode == 2
+    assert "unknown joint(s) ['right_arm_9']" in bad.output()

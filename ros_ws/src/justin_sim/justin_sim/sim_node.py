@@ -30,6 +30,7 @@ With ``render.output_dir`` set, the scene is rendered offscreen to PNG frames an
 from __future__ import annotations
 
 import array
+import math
 import time
 from dataclasses import fields
 from functools import partial
@@ -70,6 +71,8 @@ NODE_PARAMETERS: dict[str, tuple[object, str]] = {
     "diagnostics_period": (0.25, "wall-clock period of /diagnostics [s]"),
     "odom_frame": ("odom", "frame of /odom's pose"),
     "base_frame": ("base_link", "child frame of /odom; /cmd_vel must be in it (or empty)"),
+    "initial_positions": ([""], "joint positions set before the first step (and before attach_tools), as "
+                          "'joint:value' [rad | m], e.g. 'right_arm_6:0.4'; the rest stay at the home keyframe"),
     "attach_tools": ([""], "tools to attach at start, as 'side:tool' (e.g. 'right:wiper')"),
     "grasp_distance": (0.05, "/{side}_hand/grasp: max distance between the hand's and the object's grasp sites [m]"),
 }
@@ -95,6 +98,25 @@ def _pose_stamped(pose: Pose, stamp: Time) -> PoseStamped:
 
 def _doubles(values: np.ndarray) -> array.array:
     return array.array("d", np.ascontiguousarray(values, dtype=float).tobytes())
+
+
+def _joint_values(items: list[str], parameter: str) -> dict[str, float]:
+    """'joint:value' strings -> {joint: value}; empty strings are skipped (ROS has no empty string arrays)."""
+    values: dict[str, float] = {}
+    for item in items:
+        if not item:
+            continue
+        name, sep, text = item.partition(":")
+        try:
+            value = float(text) if sep else math.nan
+        except ValueError:
+            value = math.nan
+        if not name or not math.isfinite(value):
+            raise SimError(f"parameter {parameter}: {item!r} is not 'joint:value' with a finite value")
+        if name in values:
+            raise SimError(f"parameter {parameter}: joint {name!r} is given twice")
+        values[name] = value
+    return values
 
 
 def _field_docs(cls: type) -> dict[str, str]:
@@ -145,6 +167,9 @@ class SimNode(Node):
         self.grasp_distance = float(p["grasp_distance"])
 
         self.sim = Simulator(self.config)
+        initial = _joint_values(p["initial_positions"], "initial_positions")
+        if initial:
+            self.sim.set_configuration(initial)
         for item in p["attach_tools"]:
             if item:
                 side, _, tool = item.partition(":")
