@@ -84,3 +84,34 @@ def test_torso_center_point_formula_matches_the_model(robot):
         rel = T1.rotation.T @ (st.frame_pose("torso_center").translation - st.frame_pose("torso_2").translation)
         p, _ = ws.center_point(q2, q3)
         assert np.allclose([rel[0], rel[2]], p, atol=1e-9) and abs(rel[1]) < 1e-9
+
+
+def test_a_payload_adds_its_weight_and_inertia_and_is_removed_again():
+    """A held tool as a point mass m at c in the right grasp frame: the gravity torques grow by the gradient
+    of its potential m g0 z_c(y) (finite differences), M by m J_c^T J_c (J_c: linear Jacobian of the point),
+    M_dot - 2C stays skew-symmetric (2.7), and set_payloads(()) restores the model bitwise."""
+    robot = RobotModel.from_yaml(JUSTIN_YAML)
+    rng = np.random.default_rng(71)
+    m, c = 0.7, np.array([0.0, 0.0, 0.675])  # the broom of config/tasks/broom.yaml
+    y, yd = robot.random_configuration(rng), rng.normal(size=robot.nv)
+    bare = robot.state(y, yd)
+    g0, M0, C0 = bare.g.copy(), bare.M.copy(), bare.C.copy()
+    robot.set_payloads((("right_grasp", m, c),))
+    loaded = robot.state(y, yd)
+
+    def z_point(yy):
+        return (robot.state(yy).frame_pose("right_grasp").act(c))[2]
+
+    grad = fd_jacobian(lambda yy: np.array([m * 9.81 * z_point(yy)]), y)[0]
+    assert np.max(np.abs(loaded.g - g0 - grad)) < 1e-5
+    T = robot.state(y).frame_pose("right_grasp")
+    J = robot.state(y).point_jacobian(robot.model.frames[robot.frame_id("right_grasp")].parentJoint, T.act(c))
+    assert np.max(np.abs(loaded.M - M0 - m * J.T @ J)) < 1e-9
+    h = 1e-6
+    Mdot = (robot.state(y + h * yd).M - robot.state(y - h * yd).M) / (2 * h)
+    assert np.max(np.abs(Mdot - loaded.C - loaded.C.T)) < 1e-5
+    assert np.max(np.abs(loaded.C - C0)) > 1e-3  # the payload is in C as well
+    robot.set_payloads(())
+    again = robot.state(y, yd)
+    np.testing.assert_array_equal(again.g, g0)
+    np.testing.assert_array_equal(again.M, M0)

@@ -230,3 +230,37 @@ def test_platform_singularity_shaping_passes_a_translation_through_and_commands_
     assert a.leg_lengths == {} and not shaped.platform_motion.command.active
     with pytest.raises(ConfigError, match="platform_field"):
         ControllerConfig(robot_yaml=robot_yaml, platform_field=(0.0, 2.0))
+
+
+def test_a_held_tools_payload_blends_in_with_the_switch_and_is_compensated():
+    """payload_mass / payload_com_* of a Cartesian task: over the switch the model's hand mass grows
+    linearly in the blend s from 0 to the tool's 0.7 kg, the gravity torques follow, and after it the
+    controller's gravity is the loaded model's; a negative mass is rejected naming the key."""
+    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml", coupling_compensation=False)
+    ctl = WholeBodyController(config, load_hierarchy(DEFAULT))
+    y = ctl.robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "right_arm_4": -1.0})
+    y_dot = np.zeros_like(y)
+    joint = ctl.robot.model.frames[ctl.robot.frame_id("right_grasp")].parentJoint
+    m0 = ctl.robot.model.inertias[joint].mass
+    ctl.compute(y, y_dot, 0.0, 0.001)
+    g0 = ctl.robot.state(y).g.copy()
+    broom = {"payload_mass": 0.7, "payload_com_x": 0.0, "payload_com_y": 0.0, "payload_com_z": 0.675}
+    spec = spec_from_mapping({"name": "broom", "levels": [{"tasks": [
+        {"name": "broom", "type": "cartesian_impedance", "frame": "right_grasp", "parameters": broom}]}]})
+    ctl.set_hierarchy(spec, 0.001, 0.2)
+    masses, blends = [], []
+    for k in range(1, 301):
+        out = ctl.compute(y, y_dot, 0.001 + k * 0.001, 0.001)
+        masses.append(ctl.robot.model.inertias[joint].mass - m0)
+        blends.append(out.transition_progress)
+    np.testing.assert_allclose(masses, 0.7 * np.array(blends), atol=1e-12)
+    assert masses[0] < 0.01 and masses[-1] == pytest.approx(0.7, abs=1e-12)
+    g1 = ctl.robot.state(y).g
+    T = ctl.robot.state(y).frame_pose("right_grasp")
+    J = ctl.robot.state(y).point_jacobian(joint, T.act(np.array([0.0, 0.0, 0.675])))
+    np.testing.assert_allclose(g1 - g0, 0.7 * 9.81 * J[2], atol=1e-9)  # J_c^T m g0 of the point mass
+    with pytest.raises(HierarchySpecError, match=r"levels\[0\]\.tasks\[0\]\.parameters\.payload_mass: -0.1 kg must be >= 0"):
+        spec_from_mapping({"name": "bad", "levels": [{"tasks": [
+            {"name": "broom", "type": "cartesian_impedance", "frame": "right_grasp",
+             "parameters": {**broom, "payload_mass": -0.1}}]}]})
+    assert ctl.spec.name == "broom"

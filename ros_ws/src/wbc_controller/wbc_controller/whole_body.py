@@ -187,9 +187,13 @@ class _Active:
     relaxed: set[str] = field(default_factory=set)  # tasks whose spring targets were set from a measured state
     cartesian: dict[str, CartesianImpedance] = field(default_factory=dict)  # the Cartesian tasks by name
     n_tasks: int = field(default=0, init=False)  # number of distinct task names
+    payloads: tuple = field(default=(), init=False)  # (frame, mass, com) of the held tools (payload_* parameters)
 
     def __post_init__(self) -> None:
         self.cartesian = {t.name: o for lvl in self.levels for t, o in lvl if isinstance(o, CartesianImpedance)}
+        self.payloads = tuple((t.frame, float(p["payload_mass"]), tuple(float(p.get(f"payload_com_{a}", 0.0)) for a in "xyz"))
+                              for lvl in self.levels for t, _ in lvl
+                              for p in (dict(t.parameters),) if p.get("payload_mass", 0.0) > 0.0)
         self.n_tasks = len({t.name for lvl in self.levels for t, _ in lvl})
 
 
@@ -217,6 +221,7 @@ class WholeBodyController:
         self._trajectories: dict[str, CartesianTrajectory] = {}
         self._last_storage: dict[str, tuple[float, float]] = {}  # name -> (t, S) of the last report
         self._last_cmd = (0.0, 0.0, 0.0)
+        self._payloads: tuple = ()  # the payloads in the robot model now
         self.platform = self._platform_shaper() if config.platform_singularity else None
         self.platform_motion: PlatformMotion | None = None  # the last cycle's (ICR, field, legs)
 
@@ -408,6 +413,7 @@ class WholeBodyController:
         poses and wrenches (empty then): a node that publishes them at a decimated rate computes
         them only in the cycles it publishes.
         """
+        self._apply_payloads(t)
         state = self.last_state = self.robot.state(y, y_dot)
         # springs of tasks that have not run yet start relaxed at the current state -- also those of a
         # hierarchy that is being blended out before it ever ran (a switch before the first cycle)
@@ -452,6 +458,18 @@ class WholeBodyController:
         out = self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
         out.leg_lengths.update(legs)
         return out
+
+    def _apply_payloads(self, t: float) -> None:
+        """The held tools' masses in the model; while a switch blends, the old ones weigh (1 - s) and the
+        new ones s (gravity is linear in the masses, so g blends like the hierarchy's torques)."""
+        payloads = self._active.payloads
+        if self._blend is not None and self._previous is not None and self._blend.value(t) < 1.0:
+            s = self._blend.value(t)
+            payloads = tuple((f, (1.0 - s) * m, c) for f, m, c in self._previous.payloads) + \
+                tuple((f, s * m, c) for f, m, c in payloads)
+        if payloads != self._payloads:
+            self.robot.set_payloads(payloads)
+            self._payloads = payloads
 
     @staticmethod
     def _relax_new_tasks(active: _Active, state, y: np.ndarray) -> None:

@@ -110,6 +110,7 @@ class RobotModel:
         self._no_rows = np.zeros((0, self.nv))  # J_d of no collision pair
         self._no_rows.setflags(write=False)
         self._ST = np.ascontiguousarray(self.S.T)
+        self._inertias0 = [inertia.copy() for inertia in self.model.inertias]  # without payloads
         self._strict_lower = np.tril(np.ones((self.model.nv, self.model.nv)), -1)
         # support[j, i] = 1 if Pinocchio coordinate i moves joint j: getJointJacobian(j, WORLD)
         # equals data.J * support[j] (data.J from computeJointJacobians / computeAllTerms).
@@ -383,6 +384,18 @@ class RobotModel:
         if self.n_base:
             lo[:2], hi[:2] = -1.0, 1.0
         return rng.uniform(lo, hi)
+
+    def set_payloads(self, payloads) -> None:
+        """Held objects as point masses fixed to frames, ``(frame, mass [kg], com (3,) [m] in the frame)``
+        tuples; replaces the previous payloads. The mass is added to the body of the frame's parent joint, so M, C
+        and g of every later :meth:`state` include it (the object's own rotational inertia is neglected)."""
+        model = self.model
+        for j, inertia in enumerate(self._inertias0):
+            model.inertias[j] = inertia
+        for frame, mass, com in payloads:
+            f = model.frames[self.frame_id(frame, key="payload frame")]
+            c = f.placement.act(np.asarray(com, dtype=float))  # the centre of mass in the parent joint's frame
+            model.inertias[f.parentJoint] = model.inertias[f.parentJoint] + pin.Inertia(float(mass), c, np.zeros((3, 3)))
 
     def state(self, y: np.ndarray, y_dot: np.ndarray | None = None, **kwargs):
         """Shorthand for :class:`RobotState` ``(self, y, y_dot)``."""
