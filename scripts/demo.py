@@ -29,6 +29,8 @@ sys.path.insert(0, str(ROOT / "tests"))
 from ros_graph import NodeProcess, TestGraph, entry_script  # noqa: E402
 
 TOOLS = {"window": ["right:wiper"], "mug": ["right:sponge"], "broom": ["right:broom"]}  # held from the start
+# the simulator's start, loaded after config/sim.yaml (the broom task starts in a sweeping pose, not at home)
+SIM_START = {"broom": ROOT / "config" / "sim_broom.yaml"}
 
 
 def start(name: str, script: Path, args: list[str], logs: Path, graph: TestGraph, node: str) -> NodeProcess:
@@ -98,7 +100,9 @@ def main() -> int:
                            ["--ros-args", "--params-file", str(ROOT / "config" / "planner.yaml")],
                            logs, graph, "/task_planner"))
         procs.append(start("simulator", entry_script("justin_sim", "sim_node"),
-                           ["--ros-args", "--params-file", str(ROOT / "config" / "sim.yaml"), "-p", "mode:=lockstep",
+                           ["--ros-args", "--params-file", str(ROOT / "config" / "sim.yaml"),
+                            *(["--params-file", str(SIM_START[args.task])] if args.task in SIM_START else []),
+                            "-p", "mode:=lockstep",
                             "-p", "lockstep_timeout:=2.0", "-p", "scene:=scene",
                             "-p", f"attach_tools:={TOOLS[args.task]}", *render_args], logs, graph, "/justin_sim"))
         print(f"executing '{args.task}' ...", flush=True)

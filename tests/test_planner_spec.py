@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from ros_graph import REPO_ROOT
 from task_planner import RobotInfo, TaskSpecError, load_task
-from task_planner.geometry import rpy_to_matrix
+from task_planner.geometry import rot_y, rot_z, rpy_to_matrix
 
 TASKS = REPO_ROOT / "config" / "tasks"
 DATA = Path(__file__).parent / "data" / "planner"
@@ -60,18 +60,22 @@ def test_window_presses_along_the_tool_x_axis_with_10_N(robot):
 
 
 def test_a_follower_offset_in_the_leaders_grasp_frame_moves_with_its_tool_frame(robot):
-    """broom: the left hand 35 cm up the stick from the right grasp; the leader is now controlled at the
-    broom's tool frame, so the offset is re-expressed there: T_grasp_follower = T_grasp_tool T_tool_follower."""
+    """broom: the left hand 25 cm down the stick from the right grasp, its x axis down the stick; the leader is
+    controlled at the broom's tool frame, so the offset is re-expressed there: T_grasp_follower =
+    T_grasp_tool T_tool_follower."""
     task = load_task(TASKS / "broom.yaml", robot)
     f = task.followers["left_hand"]
     T = task.tools["broom"].T_grasp_tool @ f.T_leader_follower
-    np.testing.assert_allclose(T[:3, 3], [0.0, 0.0, -0.35], atol=1e-12)
-    np.testing.assert_allclose(T[:3, :3], np.eye(3), atol=1e-12)
+    np.testing.assert_allclose(T[:3, 3], [0.0, 0.0, 0.25], atol=1e-12)
+    np.testing.assert_allclose(T[:3, :3], rot_z(2 * np.pi / 3) @ rot_y(-np.pi / 2), atol=1e-12)
+    np.testing.assert_allclose(T[:3, 0], [0.0, 0.0, 1.0], atol=1e-12)  # left x = down the stick (grasp z)
 
 
 def test_tool_transforms_match_the_simulator(robot):
     """grasp_tcp of the YAML = justin_sim's transform_grasp_tcp (sponge, wiper); the broom's Table 7.1
-    frame is the sim's broom_tcp turned so that its z axis (pressing limit -10 N) = -x of broom_tcp."""
+    frame is the sim's broom_tcp turned by -40 deg about its y axis (the head's long axis): with the stick
+    50 deg from the vertical its z axis (pressing limit -10 N) is the floor normal; the tool masses and
+    centres of mass are the sim's."""
     from justin_sim import SimConfig, Simulator
 
     sim = Simulator(SimConfig(scene="scene"))
@@ -81,7 +85,13 @@ def test_tool_transforms_match_the_simulator(robot):
     T_sim = sim.transform_grasp_tcp("broom")
     T = load_task(TASKS / "broom.yaml", robot).tools["broom"].T_grasp_tool
     np.testing.assert_allclose(T[:3, 3], T_sim[:3, 3], atol=1e-9)
-    np.testing.assert_allclose(T[:3, 2], -T_sim[:3, 0], atol=1e-9)
+    np.testing.assert_allclose(T[:3, :3], T_sim[:3, :3] @ rot_y(np.radians(-40.0)), atol=1e-9)
+    import mujoco
+
+    body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, "broom")
+    tool = load_task(TASKS / "broom.yaml", robot).tools["broom"]
+    assert tool.mass == pytest.approx(sim.model.body_mass[body], abs=1e-9)
+    np.testing.assert_allclose(tool.com, sim.model.body_ipos[body], atol=1e-9)
 
 
 def test_surfaces_point_into_the_objects(robot):

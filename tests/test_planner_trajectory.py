@@ -116,17 +116,17 @@ def _grasp_poses(traj, T_grasp_tool):
 
 
 def test_broom_follower_keeps_its_offset(robot):
-    """The left hand stays 35 cm up the stick from the right grasp frame (broom.yaml's offset)."""
+    """The left hand stays 25 cm down the stick from the right grasp frame (broom.yaml's offset)."""
     broom = load_task(TASKS / "broom.yaml", robot)
     plan = plan_phase(broom, "execute", {})
     lead, left = plan.trajectories["broom"], plan.trajectories["left_hand"]
     grasps = _grasp_poses(lead, broom.tools["broom"].T_grasp_tool)
     for T_g, qf, pf in zip(grasps, left.quaternions, left.positions):
-        np.testing.assert_allclose(pf, T_g[:3, 3] + T_g[:3, :3] @ [0.0, 0.0, -0.35], atol=1e-9)
-        np.testing.assert_allclose(quat_to_matrix(qf), T_g[:3, :3], atol=1e-9)
-    # broom head 5 cm below the floor (pressing reference), stick vertical: grasp 1 m above the head
+        np.testing.assert_allclose(pf, T_g[:3, 3] + T_g[:3, :3] @ [0.0, 0.0, 0.25], atol=1e-9)
+        np.testing.assert_allclose(quat_to_matrix(qf), T_g[:3, :3] @ rot_z(2 * np.pi / 3) @ rot_y(-np.pi / 2), atol=1e-9)
+    # broom head 5 cm below the floor (pressing reference), stick 50 deg from the vertical: grasp cos(50 deg) above
     np.testing.assert_allclose(lead.tool_positions[:, 2], -0.05, atol=1e-12)
-    np.testing.assert_allclose([T[2, 3] for T in grasps], 0.95, atol=1e-9)
+    np.testing.assert_allclose([T[2, 3] for T in grasps], -0.05 + np.cos(np.radians(50.0)), atol=1e-9)
 
 
 def test_broom_follower_blends_in_from_its_own_pose(robot):
@@ -138,6 +138,6 @@ def test_broom_follower_blends_in_from_its_own_pose(robot):
     np.testing.assert_allclose(left.positions[0], left_start[:3, 3], atol=1e-9)
     np.testing.assert_allclose(quat_to_matrix(left.quaternions[0]), left_start[:3, :3], atol=1e-9)
     T_end = _grasp_poses(lead, broom.tools["broom"].T_grasp_tool)[-1]
-    np.testing.assert_allclose(left.positions[-1], T_end[:3, 3] + T_end[:3, :3] @ [0.0, 0.0, -0.35], atol=1e-9)
+    np.testing.assert_allclose(left.positions[-1], T_end[:3, 3] + T_end[:3, :3] @ [0.0, 0.0, 0.25], atol=1e-9)
     step = np.linalg.norm(np.diff(left.positions, axis=0), axis=1).max()
     assert step < 0.05  # no jump of the target

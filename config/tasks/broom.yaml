@@ -1,20 +1,25 @@
 # "Sweep the floor!" -- Table 7.1 (right column), Sec. 7.1-7.3. Schema: ros_ws/src/task_planner/README.md.
-# Table 7.1 frame of the broom: z up along the stick (pressing force limited to -10 N along z);
-# the sim's broom_tcp has x down (into the floor): the tool frame below is broom_tcp rotated by -90 deg
-# about its y axis. The left hand follows the stick 35 cm above the right hand (hand-tool contacts are
-# excluded in the sim, so the second hand guides without a second weld).
+# Table 7.1 frame of the broom, at the head: z up (the floor normal; pressing force limited to -10 N along
+# z), x the sweeping direction, y along the head. Its soft rotation (10 Nm/rad about y) leaves the stick's
+# inclination free. The frame is fixed to the broom with the stick 50 deg from the vertical (the start pose
+# of config/sim_broom.yaml): the broom's grasp frame turned by -130 deg about its y axis (the head's long
+# axis); this frame is the sim's broom_tcp (x along the stick, into the floor) turned by -40 deg about y.
+# The left hand holds the stick 25 cm below the right hand (hand-tool contacts are excluded in the sim, so
+# the second hand guides without a second weld). Start: ./run.sh --task broom (loads config/sim_broom.yaml).
 name: broom
 description: "Sweep the floor! -- both arms, torso, base; broom pressed with at most 10 N"
 actuators: [left_arm, right_arm, torso, base]
 tools:
   broom:
     hand: right
-    grasp_tcp: {position: [0.0, 0.0, 1.0], rpy: [0.0, 3.141592653589793, 0.0]}
+    grasp_tcp: {position: [0.0, 0.0, 1.0], rpy: [0.0, -2.2689280275926285, 0.0]}   # -130 deg
+    mass: 0.7                                # stick 0.4 kg + head 0.3 kg (the sim's broom body)
+    com: [0.0, 0.0, 0.675]                   # in the grasp frame [m]
 surfaces:
   floor_patch:
-    position: [0.9, 0.0, 0.0]
+    position: [1.05, 0.0, 0.0]                         # in front of the robot, where the head starts
     rpy: [1.5707963267948966, 1.5707963267948966, 0.0]   # x = -world z (into the floor), y = world x
-    size: [1.0, 1.0]
+    size: [0.4, 0.4]
 hierarchy:                                   # Table 7.1 order
   name: broom
   projector_type: augmented_dynamic
@@ -47,23 +52,24 @@ hierarchy:                                   # Table 7.1 order
 motion:
   broom:
     surface: floor_patch
-    tool_rpy: [0.0, -1.5707963267948966, 0.0]   # tool z = -surface x (up), tool x = surface z
+    tool_rpy: [-1.5707963267948966, 0.0, 1.5707963267948966]   # tool = world axes: z up, x forward
     standoff: 0.05
     depth: 0.05                              # 300 N/m x 0.05 m = 15 N > 10 N: pressing at the limit
     speed: 0.2
     approach_speed: 0.15
     contact_speed: 0.05
-    strokes:                                 # (y = world x, z = -world y) on the floor
-      - line: [[-0.2, 0.0], [0.3, 0.0]]
-      - line: [[0.3, 0.15], [-0.2, 0.15]]
-      - line: [[-0.2, 0.3], [0.3, 0.3]]
+    strokes:                                 # (y = world x, z = -world y) on the floor: forward and back
+      - line: [[-0.1, -0.1], [0.1, -0.1]]
+      - line: [[0.1, 0.0], [-0.1, 0.0]]
+      - line: [[-0.1, 0.1], [0.1, 0.1]]
     approach_alternatives:
       - []
       - [[-0.3, -0.3, 0.0]]
 followers:
   left_hand:
     leader: broom
-    offset: {position: [0.0, 0.0, -0.35], rpy: [0.0, 0.0, 0.0]}   # in right_grasp: 35 cm up the stick
+    offset: {position: [0.0, 0.0, 0.25], rpy: [0.0, -1.5707963267948966, 2.0943951023931953]}   # in right_grasp:
+    # 25 cm down the stick, turned 120 deg about it and -90 deg about y: the left hand's x axis points down the stick
 supervision:
   execution_level: task_execution
   thresholds: {approach: 0.1, contact: 2.0, execute: 2.0, retreat: 0.1}

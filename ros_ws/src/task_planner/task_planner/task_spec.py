@@ -45,6 +45,8 @@ class Tool:
     hand: str
     grasp_frame: str
     T_grasp_tool: np.ndarray  # (4, 4)
+    mass: float = 0.0  # [kg]; the controller adds it to its model (gravity compensation)
+    com: tuple[float, float, float] = (0.0, 0.0, 0.0)  # centre of mass in the grasp frame [m]
 
 
 @dataclass(frozen=True)
@@ -270,7 +272,7 @@ def _tools(r: _Reader, raw, robot: RobotInfo, actuators) -> dict[str, Tool]:
     out = {}
     for name, t in raw.items():
         path = f"tools.{name}"
-        m = r.mapping(t, path, ("hand", "grasp_tcp"), ("grasp_frame",))
+        m = r.mapping(t, path, ("hand", "grasp_tcp"), ("grasp_frame", "mass", "com"))
         hand = r.string(m["hand"], f"{path}.hand", HANDS)
         grasp = r.string(m.get("grasp_frame", f"{hand}_grasp"), f"{path}.grasp_frame")
         if grasp not in robot.frames:
@@ -278,7 +280,9 @@ def _tools(r: _Reader, raw, robot: RobotInfo, actuators) -> dict[str, Tool]:
         if _ARM_OF_HAND[hand] not in actuators:
             raise r.fail(f"{path}.hand", f"the {hand} hand holds {name!r} but {_ARM_OF_HAND[hand]!r} is not in "
                          f"actuators {list(actuators)}")
-        out[str(name)] = Tool(str(name), hand, grasp, r.pose(m["grasp_tcp"], f"{path}.grasp_tcp"))
+        mass = r.number(m.get("mass", 0.0), f"{path}.mass", nonneg=True)
+        com = tuple(float(v) for v in r.vector(m.get("com", [0.0, 0.0, 0.0]), f"{path}.com", 3))
+        out[str(name)] = Tool(str(name), hand, grasp, r.pose(m["grasp_tcp"], f"{path}.grasp_tcp"), mass, com)
     return out
 
 
@@ -347,11 +351,14 @@ def _hand_of_frame(frame: str) -> str:
 
 def _on_grasp_frame(t: dict, tool: Tool) -> dict:
     """A Cartesian task on a held tool -> on the tool's grasp frame with the tool frame as its tcp
-    (stiffness and limits unchanged: along the tool axes, about the tool's origin)."""
+    (stiffness and limits unchanged: along the tool axes, about the tool's origin) and its mass as payload."""
     qx, qy, qz, qw = (float(v) for v in matrix_to_quat(tool.T_grasp_tool[:3, :3]))
     x, y, z = (float(v) for v in tool.T_grasp_tool[:3, 3])
     params = {**dict(t.get("parameters") or {}), "tcp_x": x, "tcp_y": y, "tcp_z": z,
               "tcp_qx": qx, "tcp_qy": qy, "tcp_qz": qz, "tcp_qw": qw}
+    if tool.mass > 0.0:  # the held tool's weight, compensated by the controller
+        params.update(payload_mass=tool.mass, payload_com_x=tool.com[0], payload_com_y=tool.com[1],
+                      payload_com_z=tool.com[2])
     return dict(t, frame=tool.grasp_frame, parameters=params)
 
 
