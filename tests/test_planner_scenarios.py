@@ -176,9 +176,11 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
           f"floor force median {np.median(f_up[in_contact]):.1f} N, p95 {np.percentile(f_up[in_contact], 95):.1f} N; "
           f"head x {head[:, 0].min():.3f}..{head[:, 0].max():.3f} m, y {head[:, 1].min():.3f}..{head[:, 1].max():.3f} m, "
           f"z {head[:, 2].min():.3f}..{head[:, 2].max():.3f} m")
-    # measured 2026-12-18: in contact 43 %, floor force median 12.9 N / p95 25.2 N, head z 0.021..0.122 m: the
-    # head lifts off in parts of the strokes (NOT the "sweeping in contact" a user wants; see the #8 note)
-    assert in_contact.mean() > 0.3
+    # measured 2026-12-18 (strokes at 0.1 m/s): in contact 63 % of the samples, floor force median 11.2 N /
+    # p95 19.2 N, head z 0.022..0.040 m (0.022 m = resting on its edge): it hops off the floor for short moments
+    # (at 0.2 m/s it lifted up to 0.12 m in the forward strokes: 43 %)
+    assert in_contact.mean() > 0.5
+    assert head[:, 2].max() < 0.06
     assert head[:, 0].max() - head[:, 0].min() > 0.15  # strokes of 20 cm commanded
     assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 10 cm apart
     assert head[:, 2].min() < 0.03  # the head reaches the floor (the tool frame is its bottom face)

@@ -55,7 +55,7 @@ motion:
     tool_rpy: [-1.5707963267948966, 0.0, 1.5707963267948966]   # tool = world axes: z up, x forward
     standoff: 0.05
     depth: 0.05                              # 300 N/m x 0.05 m = 15 N > 10 N: pressing at the limit
-    speed: 0.2
+    speed: 0.1                               # at 0.2 m/s the head lifted off in the forward strokes (contact 43 % -> 61 %)
     approach_speed: 0.15
     contact_speed: 0.05
     strokes:                                 # (y = world x, z = -world y) on the floor: forward and back
