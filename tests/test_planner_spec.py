@@ -88,10 +88,11 @@ def test_tool_transforms_match_the_simulator(robot):
     np.testing.assert_allclose(T[:3, :3], T_sim[:3, :3] @ rot_y(np.radians(-40.0)), atol=1e-9)
     import mujoco
 
-    body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, "broom")
-    tool = load_task(TASKS / "broom.yaml", robot).tools["broom"]
-    assert tool.mass == pytest.approx(sim.model.body_mass[body], abs=1e-9)
-    np.testing.assert_allclose(tool.com, sim.model.body_ipos[body], atol=1e-9)
+    for name, tool_name in (("mug", "sponge"), ("window", "wiper"), ("broom", "broom")):
+        body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, tool_name)
+        tool = load_task(TASKS / f"{name}.yaml", robot).tools[tool_name]
+        assert tool.mass == pytest.approx(sim.model.body_mass[body], abs=1e-9), tool_name
+        np.testing.assert_allclose(tool.com, sim.model.body_ipos[body], atol=1e-7)
 
 
 def test_surfaces_point_into_the_objects(robot):

@@ -8,6 +8,8 @@ tools:
   sponge:
     hand: right
     grasp_tcp: {position: [0.0, 0.0, 0.13], rpy: [0.0, -1.5707963267948966, 0.0]}  # = sim sponge_tcp
+    mass: 0.07                             # holder 0.05 kg + pad 0.02 kg (the sim's body)
+    com: [0.0, 0.0, 0.06]                  # in the grasp frame [m]
 surfaces:
   mug_opening:
     position: [0.45, -0.95, 0.8305]          # sim site mug_rim (the mug resting on the table)

@@ -7,6 +7,8 @@ tools:
   wiper:
     hand: right                              # welded to right_grasp (sim: attach_tools ['right:wiper'])
     grasp_tcp: {position: [0.0, 0.0, 0.27], rpy: [0.0, -1.5707963267948966, 0.0]}  # = sim wiper_tcp
+    mass: 0.23                             # handle 0.15 kg + blade 0.08 kg (the sim's body)
+    com: [0.0, 0.0, 0.1556522]             # in the grasp frame [m]
 surfaces:                                    # object database (Sec. 7.1); x = normal INTO the surface
   window_pane:
     position: [1.29, 0.0, 1.3]               # front face of the pane (sim site window_center)
