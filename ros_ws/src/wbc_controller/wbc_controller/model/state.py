@@ -301,16 +301,16 @@ class RobotState:
         gm = robot.geom_model
         pin.updateGeometryPlacements(robot.model, self.data, gm, gd)
         if robot.pair_geoms.shape[0] == 0:
-            return _empty_collisions()
+            return _EMPTY
         cache = robot._collision_cache
         q = self.q_pin
         if cache.q is not None:
             cache.bound += robot.pair_lipschitz.dot(np.abs(q - cache.q))
         cache.q = q
-        cand = np.nonzero(cache.d - cache.bound < d_max)[0]
+        cand = np.flatnonzero(cache.d - cache.bound < d_max)
         cand_l = cand.tolist()
         if not cand_l:
-            return _empty_collisions()
+            return _EMPTY
         cache.bound[cand] = 0.0
         compute = pin.computeDistance
         results = [compute(gm, gd, k) for k in cand_l]  # coal GJK, one C++ call per candidate
@@ -389,4 +389,7 @@ _CROSS = _ro(LEVI_CIVITA.transpose(1, 2, 0).reshape(9, 3).copy())
 
 
 def _empty_collisions(n_checked: int = 0) -> CollisionDistances:
-    return _collisions(_Z0I, _Z0, _Z3, _Z3, n_checked)
+    return _collisions(_Z0I, _Z0, _Z3, _Z3, n_checked) if n_checked else _EMPTY
+
+
+_EMPTY = _collisions(_Z0I, _Z0, _Z3, _Z3, 0)  # no pair inside, none checked (frozen: shared)

@@ -159,7 +159,8 @@ class CartesianImpedance(Task):
         T[0, 4], T[0, 5], T[1, 3], T[1, 5], T[2, 3], T[2, 4] = -ez, ey, ez, -ex, -ey, ex  # [e_p]x
         T[3:, 3:] = pin.Jlog3(R_e)
         J = T.dot(Jl)  # (J_v + [e_p]x J_w ; Jlog3 J_w)
-        x = np.concatenate((e_p, e_r))
+        er = e_r.tolist()
+        x = np.array((ex, ey, ez, *er))  # (e_p, e_r)
         f_spring = self._neg_k * x  # saturated_quadratic: clip(-k e, lo, hi)
         if self._limited:
             f_spring = np.minimum(np.maximum(f_spring, self.lo), self.hi)
@@ -176,7 +177,6 @@ class CartesianImpedance(Task):
         F.setflags(write=False)
         tau.setflags(write=False)
         D.setflags(write=False)
-        er = e_r.tolist()
         return new_evaluation(
             self.name,
             x,

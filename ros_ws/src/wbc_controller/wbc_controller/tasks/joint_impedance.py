@@ -51,6 +51,7 @@ class JointImpedance(Task):
         if np.any(k < 0.0):
             raise ConfigError(f"{name}.stiffness", "stiffness must be >= 0")
         self.k = k
+        self._neg_k = -k
         self.K = np.diag(k)
         self.K.setflags(write=False)
         self.xi = check_damping_ratio(damping_ratio, f"{name}.damping_ratio")
@@ -81,13 +82,14 @@ class JointImpedance(Task):
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         sel = self._sel
         x = state.y[sel] - self._target
-        grad = self.k * x  # K x
+        f_spring = self._neg_k * x  # -K x
         A = state.M_inv[self._block]  # J M^-1 J^T (3.20)
         D = self._damping(A) if self._damping is not None else damping_matrix_from_mobility(A, self.K, self.xi)  # (3.23)
         x_dot = state.y_dot[sel]  # J y_dot
-        F = -grad - D.dot(x_dot)
+        F = f_spring - D.dot(x_dot)
         tau = np.zeros(self.robot.nv)
         tau[sel] = F  # J^T F
         for a in (x, x_dot, F, tau, D):
             a.setflags(write=False)
-        return new_evaluation(self.name, x, self.J, x_dot, F, tau, 0.5 * float(x.dot(grad)), math.sqrt(x.dot(x)), self.K, D, None)
+        V = -0.5 * float(x.dot(f_spring))  # 1/2 x^T K x
+        return new_evaluation(self.name, x, self.J, x_dot, F, tau, V, math.sqrt(x.dot(x)), self.K, D, None)

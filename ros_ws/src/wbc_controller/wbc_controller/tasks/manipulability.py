@@ -107,7 +107,7 @@ class Manipulability(Task):
         else:  # Bp = 0 outside the columns pc: R_j = 0 there
             R = _CROSS_STAR.dot((Jc[:, None, :] * Bc[None, :, :]).reshape(36, -1))  # (6, k)
             Rs = R.dot(self._suffix_cols)
-        g_pin = (Jp * Rs).sum(axis=0)  # J_b . sum_{j>b} R_j
+        g_pin = _ONES6.dot(Jp * Rs)  # J_b . sum_{j>b} R_j (column sums)
         return m, (m * g_pin).dot(self.robot.S)
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
@@ -156,4 +156,6 @@ def _cross_star() -> np.ndarray:
 
 
 _CROSS_STAR = _cross_star()
+_ONES6 = np.ones(6)
+_ONES6.setflags(write=False)
 _SUCCESS = eigenpy.ComputationInfo.Success

@@ -149,11 +149,13 @@ class PlatformSingularityAvoidance:
         P = np.array(wheel_positions, dtype=float)
         if P.ndim != 2 or P.shape[1] != 2 or P.shape[0] == 0 or not np.all(np.isfinite(P)):
             raise ConfigError("platform.wheels", f"expected (w, 2) finite wheel positions, got {wheel_positions!r}")
-        self.wheel_positions = P
         L = np.zeros_like(P) if leg_directions is None else np.array(leg_directions, dtype=float)
         if L.shape != P.shape:
             raise ConfigError("platform.leg_directions", f"expected shape {P.shape}, got {L.shape}")
-        self.leg_directions = L
+        for a in (P, L):  # constant (read-only properties): the per-cycle lists below cannot go stale
+            a.setflags(write=False)
+        self._P, self._L = P, L
+        self._wheels = list(zip(P.tolist(), L.tolist()))  # ((x0, y0), (lx, ly)) per wheel
         self.d0 = check_positive(d0, "platform.d0")
         self.f_max = check_positive(f_max, "platform.f_max")
         self.m_w = check_positive(leg_mass, "platform.leg_mass")
@@ -173,6 +175,16 @@ class PlatformSingularityAvoidance:
             raise ConfigError("robot.platform", "the robot YAML has no 'platform' section")
         return cls([w.position for w in pc.wheels], [w.leg_direction for w in pc.wheels], **kwargs)
 
+    @property
+    def wheel_positions(self) -> np.ndarray:
+        """(w, 2) nominal wheel contact points p_0 [m] (read-only)."""
+        return self._P
+
+    @property
+    def leg_directions(self) -> np.ndarray:
+        """(w, 2) unit leg directions l (read-only)."""
+        return self._L
+
     def wheel_points(self) -> np.ndarray:
         """(w, 2) current wheel contact points p_wheel = p_0 + (lambda - lambda_0) l [m]."""
         return self.wheel_positions + self.leg_deflection[:, None] * self.leg_directions
@@ -181,22 +193,22 @@ class PlatformSingularityAvoidance:
         """Singularity-avoidance accelerations for the body-frame velocity (3.25)-(3.40).
 
         Scalar arithmetic on Python floats (a handful of wheels): the same formulas as
-        ``wheel_points``, ``j_sap`` and ``_leg_acc``, without per-cycle small-array overhead.
+        ``wheel_points``, ``j_sap`` and ``_leg_acc_free``, without per-cycle small-array overhead.
         """
         c = icr(x_dot, y_dot, theta_dot)
+        lams = self.leg_deflection.tolist()
         if theta_dot == 0.0 or c.v == 0.0:  # pure translation (ICR at infinity) / rotation (center)
-            return PlatformCommand(np.zeros(3), self._leg_acc(None), c, math.inf, -1, 0.0, 0.0, False)
-        px, py = float(c.p[0]), float(c.p[1])
+            return PlatformCommand(np.zeros(3), self._leg_acc_free(lams), c, math.inf, -1, 0.0, 0.0, False)
+        px, py = c.p.tolist()
         k, d, wx, wy = -1, math.inf, 0.0, 0.0
-        P, L = self.wheel_positions.tolist(), self.leg_directions.tolist()
-        for i, (lam, (x0, y0), (lx, ly)) in enumerate(zip(self.leg_deflection.tolist(), P, L)):  # nearest wheel (3.30)
+        for i, (lam, ((x0, y0), (lx, ly))) in enumerate(zip(lams, self._wheels)):  # nearest wheel (3.30)
             x, y = x0 + lam * lx, y0 + lam * ly  # p_wheel = p_0 + (lambda - lambda_0) l
             di = math.hypot(px - x, py - y)
             if di < d:
                 k, d, wx, wy = i, di, x, y
         s = self.d0 - d
         if s <= 0.0 or d == 0.0:
-            return PlatformCommand(np.zeros(3), self._leg_acc(None), c, d, k, 0.0, 0.0, False)
+            return PlatformCommand(np.zeros(3), self._leg_acc_free(lams), c, d, k, 0.0, 0.0, False)
         F = self.f_max / (self.d0 * self.d0) * s * s  # (3.10)
         V = F * s / 3.0  # (3.8)
         ex, ey = (px - wx) / d, (py - wy) / d  # eta (3.31)
@@ -210,18 +222,18 @@ class PlatformSingularityAvoidance:
         g_dot = (dd * fx - b * fy) / det  # J_sap^-1 eta F (3.32)
         th_dd = (-cc * fx + a * fy) / det
         acc = np.array([-g_dot * y_dot, g_dot * x_dot, th_dd])  # (3.36)
-        lx, ly = L[k]
-        leg = self._leg_acc(None)
+        lx, ly = self._wheels[k][1]
+        leg = self._leg_acc_free(lams)
         leg[k] += -(ex * lx + ey * ly) * F / self.m_w  # F_w of the nearest wheel (3.39), (3.40)
         cmd = _new(PlatformCommand)  # = PlatformCommand(acc, leg, c, d, k, F, V, True), cheaper
         cmd.__dict__.update(acc_sap=acc, leg_acc=leg, icr=c, d_sap=d, nearest_wheel=k, force=F, potential=V, active=True)
         return cmd
 
-    def _leg_acc(self, F_w: np.ndarray | None) -> np.ndarray:
-        """lambda_ddot_sap = (F_w - d_w lambda_dot - c1 (lambda - lambda_0)^3) / m_w (3.40)."""
+    def _leg_acc_free(self, lams: list[float]) -> np.ndarray:
+        """lambda_ddot_sap = (F_w - d_w lambda_dot - c1 (lambda - lambda_0)^3) / m_w (3.40) for
+        F_w = 0, given the deflections ``lams`` (= leg_deflection as a list)."""
         d_w, c1, m_w = self.d_w, self.c1, self.m_w
-        acc = np.array([(-d_w * r - c1 * lam**3) / m_w for r, lam in zip(self.leg_rate.tolist(), self.leg_deflection.tolist())])
-        return acc if F_w is None else acc + F_w / self.m_w
+        return np.array([(-d_w * r - c1 * lam**3) / m_w for r, lam in zip(self.leg_rate.tolist(), lams)])
 
     def step_legs(self, leg_acc: np.ndarray, dt: float) -> None:
         """Integrate the leg admittance (3.37) over ``dt`` [s] (semi-implicit Euler)."""

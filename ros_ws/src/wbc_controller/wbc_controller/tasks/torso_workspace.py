@@ -218,16 +218,19 @@ class TorsoWorkspace(Task):
         self.tau3_arcs = torque3_arcs(self.l2, self.l3, self.f_load, self.alpha, *self.tau3_limits) if self.tau3_limits else []
         self.arcs = arcs + self.tau3_arcs
         self.lines = torque2_lines(self.f_load, self.alpha, *self.tau2_limits) if self.tau2_limits else []
-        self._arc_data, self._arc_src = self._flatten_arcs(), self.arcs
+        self._arc_data, self._arc_src, self._line_src = self._flatten_arcs(), self.arcs, self.lines
 
     def _flatten_arcs(self) -> list[tuple]:
         """Per arc the constants of ``Arc.distance`` / ``Arc.side`` as one flat tuple (per-cycle
-        loop without attribute lookups or method calls; same arithmetic, same results)."""
+        loop without attribute lookups or method calls; same arithmetic, same results); also the
+        positions of the tau3_min arcs in that list and the lines as (name, nx, nz, offset)."""
         out = []
         for a in self.arcs:
             (cx, cz), r, (lo, hi) = a.center, a.radius, a.angle_range
             ends = tuple((cx + r * math.sin(e), cz + r * math.cos(e)) for e in (lo, hi))
             out.append((a.name, cx, cz, r, lo, hi - lo, ends, a.side_q2, a.side_q3, a.side_phi, a.phi_ref, a.side_offset))
+        self._min_arcs = [k for k, a in enumerate(self.arcs) if a.name.startswith("tau3_min")]
+        self._line_data = [(ln.name, *ln.normal, ln.offset) for ln in self.lines]
         return out
 
     def center_point(self, q2: float, q3: float) -> tuple[np.ndarray, np.ndarray]:
@@ -254,8 +257,10 @@ class TorsoWorkspace(Task):
         px = self.l2 * math.sin(q2) + self.l3 * math.sin(phi)  # (3.42)
         pz = self.l2 * math.cos(q2) + self.l3 * math.cos(phi)
         out = []
-        if self._arc_src is not self.arcs or len(self._arc_data) != len(self.arcs):  # arcs changed: refresh
-            self._arc_data, self._arc_src = self._flatten_arcs(), self.arcs
+        arcs, lines = self.arcs, self.lines
+        if (self._arc_src is not arcs or self._line_src is not lines
+                or len(self._arc_data) != len(arcs) or len(self._line_data) != len(lines)):
+            self._arc_data, self._arc_src, self._line_src = self._flatten_arcs(), arcs, lines  # boundaries changed: refresh
         pi, two_pi, hypot = math.pi, 2.0 * math.pi, math.hypot
         for name, cx, cz, r, lo, span, ends, sq2, sq3, sphi, phi_ref, soff in self._arc_data:
             # Arc.distance, inlined
@@ -280,7 +285,7 @@ class TorsoWorkspace(Task):
             # tau_min is a union constraint (|phi - alpha| >= a): its arcs count as violated only if
             # tau_3 < tau_min, and then only the nearer arc repels.
             tau3 = -self.f_load * self.l3 * math.cos(phi - self.alpha)  # (3.45), second row
-            mins = [k for k, o in enumerate(out) if o[0].startswith("tau3_min")]
+            mins = self._min_arcs
             for k in mins:
                 name, d, g = out[k]
                 out[k] = (name, abs(d), g if d >= 0 else (-g[0], -g[1]))
@@ -288,9 +293,8 @@ class TorsoWorkspace(Task):
                 k = min(mins, key=lambda i: out[i][1])
                 name, d, g = out[k]
                 out[k] = (name, -d, (-g[0], -g[1]))
-        for line in self.lines:
-            nx, nz = line.normal
-            out.append((line.name, line.offset - (nx * px + nz * pz), (-nx, -nz)))
+        for name, nx, nz, offset in self._line_data:
+            out.append((name, offset - (nx * px + nz * pz), (-nx, -nz)))
         return out
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
