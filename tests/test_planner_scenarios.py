@@ -153,8 +153,8 @@ def test_mug_cleaning_completes_with_the_sponge_inside_the_cup(launch, graph):
 
 
 def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
-    """Table 7.1 broom from config/sim_broom.yaml's sweeping pose: pressing limit -10 N along the tool z (the
-    floor normal), reference 5 cm below the floor; three 20 cm strokes forward and back (Sec. 7.3).
+    """Table 7.1 broom in the right hand from config/sim_broom.yaml's sweeping pose: pressing limit -10 N along
+    the tool z (the floor normal), reference 5 cm below the floor; three 20 cm strokes forward and back (Sec. 7.3).
 
     NOT asserted: the head on the floor during the whole stroke phase (measured, printed)."""
     from task_planner.geometry import quat_to_matrix
@@ -178,11 +178,11 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
           f"floor force median {np.median(f_up[in_contact]):.1f} N, p95 {np.percentile(f_up[in_contact], 95):.1f} N; "
           f"head x {head[:, 0].min():.3f}..{head[:, 0].max():.3f} m, y {head[:, 1].min():.3f}..{head[:, 1].max():.3f} m, "
           f"z {head[:, 2].min():.3f}..{head[:, 2].max():.3f} m")
-    # measured 2026-12-18 (strokes at 0.1 m/s): in contact 63 % of the samples, floor force median 11.2 N /
-    # p95 19.2 N, head z 0.022..0.040 m (0.022 m = resting on its edge): it hops off the floor for short moments
-    # (at 0.2 m/s it lifted up to 0.12 m in the forward strokes: 43 %)
+    # measured 2026-12-18 (strokes at 0.1 m/s): in contact 64 % of the samples, floor force median 11.1 N /
+    # p95 23.4 N, head z 0.023..0.029 m (0.022 m = resting on its edge): it chatters on the floor, it does not
+    # lift (at 0.2 m/s it hopped up to 8 cm: 42 %)
     assert in_contact.mean() > 0.5
-    assert head[:, 2].max() < 0.06
+    assert head[:, 2].max() < 0.05
     assert head[:, 0].max() - head[:, 0].min() > 0.15  # strokes of 20 cm commanded
     assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 10 cm apart
     assert head[:, 2].min() < 0.03  # the head reaches the floor (the tool frame is its bottom face)

@@ -60,10 +60,10 @@ def test_window_presses_along_the_tool_x_axis_with_10_N(robot):
 
 
 def test_a_follower_offset_in_the_leaders_grasp_frame_moves_with_its_tool_frame(robot):
-    """broom: the left hand 25 cm down the stick from the right grasp, its x axis down the stick; the leader is
-    controlled at the broom's tool frame, so the offset is re-expressed there: T_grasp_follower =
-    T_grasp_tool T_tool_follower."""
-    task = load_task(TASKS / "broom.yaml", robot)
+    """Two-handed broom (test data): the left hand 25 cm down the stick from the right grasp, its x axis down
+    the stick; the leader is controlled at the broom's tool frame, so the offset is re-expressed there:
+    T_grasp_follower = T_grasp_tool T_tool_follower."""
+    task = load_task(DATA / "broom_two_hands.yaml", robot)
     f = task.followers["left_hand"]
     T = task.tools["broom"].T_grasp_tool @ f.T_leader_follower
     np.testing.assert_allclose(T[:3, 3], [0.0, 0.0, 0.25], atol=1e-12)
@@ -73,8 +73,8 @@ def test_a_follower_offset_in_the_leaders_grasp_frame_moves_with_its_tool_frame(
 
 def test_tool_transforms_match_the_simulator(robot):
     """grasp_tcp of the YAML = justin_sim's transform_grasp_tcp (sponge, wiper); the broom's Table 7.1
-    frame is the sim's broom_tcp turned by -40 deg about its y axis (the head's long axis): with the stick
-    50 deg from the vertical its z axis (pressing limit -10 N) is the floor normal; the tool masses and
+    frame is the sim's broom_tcp turned by -35 deg about its y axis (the head's long axis): with the stick
+    55 deg from the vertical its z axis (pressing limit -10 N) is the floor normal; the tool masses and
     centres of mass are the sim's."""
     from justin_sim import SimConfig, Simulator
 
@@ -85,7 +85,7 @@ def test_tool_transforms_match_the_simulator(robot):
     T_sim = sim.transform_grasp_tcp("broom")
     T = load_task(TASKS / "broom.yaml", robot).tools["broom"].T_grasp_tool
     np.testing.assert_allclose(T[:3, 3], T_sim[:3, 3], atol=1e-9)
-    np.testing.assert_allclose(T[:3, :3], T_sim[:3, :3] @ rot_y(np.radians(-40.0)), atol=1e-9)
+    np.testing.assert_allclose(T[:3, :3], T_sim[:3, :3] @ rot_y(np.radians(-35.0)), atol=1e-9)
     import mujoco
 
     for name, tool_name in (("mug", "sponge"), ("window", "wiper"), ("broom", "broom")):

@@ -11,6 +11,7 @@ from task_planner import RobotInfo, load_task, min_jerk, plan_phase
 from task_planner.geometry import inverse, matrix_to_quat, quat_to_matrix, rot_y, rot_z, transform
 
 TASKS = REPO_ROOT / "config" / "tasks"
+DATA = REPO_ROOT / "tests" / "data" / "planner"
 
 
 @pytest.fixture(scope="module")
@@ -116,8 +117,8 @@ def _grasp_poses(traj, T_grasp_tool):
 
 
 def test_broom_follower_keeps_its_offset(robot):
-    """The left hand stays 25 cm down the stick from the right grasp frame (broom.yaml's offset)."""
-    broom = load_task(TASKS / "broom.yaml", robot)
+    """The left hand stays 25 cm down the stick from the right grasp frame (broom_two_hands.yaml's offset)."""
+    broom = load_task(DATA / "broom_two_hands.yaml", robot)
     plan = plan_phase(broom, "execute", {})
     lead, left = plan.trajectories["broom"], plan.trajectories["left_hand"]
     grasps = _grasp_poses(lead, broom.tools["broom"].T_grasp_tool)
@@ -131,7 +132,7 @@ def test_broom_follower_keeps_its_offset(robot):
 
 def test_broom_follower_blends_in_from_its_own_pose(robot):
     """In the approach the follower starts where its hand is and ends on the leader's offset pose."""
-    broom = load_task(TASKS / "broom.yaml", robot)
+    broom = load_task(DATA / "broom_two_hands.yaml", robot)
     left_start = transform(rot_y(2.0), [0.55, 0.3, 0.85])
     plan = plan_phase(broom, "approach", {"broom": START, "left_hand": left_start})
     lead, left = plan.trajectories["broom"], plan.trajectories["left_hand"]

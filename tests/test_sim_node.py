@@ -154,8 +154,8 @@ def test_malformed_commands_are_rejected_with_diagnostics(launch, graph):
 
 
 def test_initial_positions_set_the_start_pose_before_the_tools_attach(launch, graph):
-    """config/sim_broom.yaml: the arms start in the sweeping pose (joint states = the file's values), the broom
-    is welded there (its head 12 cm above the floor, 1.05 m in front), and a bad entry ends the node naming it."""
+    """config/sim_broom.yaml: the right arm starts in the sweeping pose (joint states = the file's values), the broom
+    is welded there (its head 12 cm above the floor, 1.05 m in front, 0.35 m to the right), and a bad entry ends the node naming it."""
     import yaml
     from geometry_msgs.msg import PoseStamped
     from ros_graph import REPO_ROOT, entry_script
@@ -173,7 +173,7 @@ def test_initial_positions_set_the_start_pose_before_the_tools_attach(launch, gr
     for name, value in expected.items():
         assert position[name] == pytest.approx(value, abs=1e-9), name
     p = tools[0].pose.position
-    np.testing.assert_allclose([p.x, p.y, p.z], [1.05, 0.0, 0.12], atol=2e-3)  # the broom head, held
+    np.testing.assert_allclose([p.x, p.y, p.z], [1.05, -0.35, 0.12], atol=2e-3)  # the broom head, held
     proc.stop()
 
     bad = launch(entry_script("justin_sim", "sim_node"), "--ros-args", "-p", "initial_positions:=['right_arm_9:0.1']")
