@@ -178,11 +178,12 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
           f"floor force median {np.median(f_up[in_contact]):.1f} N, p95 {np.percentile(f_up[in_contact], 95):.1f} N; "
           f"head x {head[:, 0].min():.3f}..{head[:, 0].max():.3f} m, y {head[:, 1].min():.3f}..{head[:, 1].max():.3f} m, "
           f"z {head[:, 2].min():.3f}..{head[:, 2].max():.3f} m")
-    # measured 2026-12-18 (strokes at 0.1 m/s): in contact 64 % of the samples, floor force median 11.1 N /
-    # p95 23.4 N, head z 0.023..0.029 m (0.022 m = resting on its edge): it chatters on the floor, it does not
-    # lift (at 0.2 m/s it hopped up to 8 cm: 42 %)
-    assert in_contact.mean() > 0.5
+    # measured 2026-12-18 (strokes at 0.1 m/s, head contact solref 0.08 s): in contact 83 % of the samples,
+    # floor force median 9.6 N / p95 12.7 N, head z 0.022..0.029 m (0.022 m = resting on its edge); with the
+    # objects' stiff contact 64 %, 11.1 / 23.4 N (it chattered); at 0.2 m/s it hopped up to 8 cm (42 %)
+    assert in_contact.mean() > 0.7
     assert head[:, 2].max() < 0.05
     assert head[:, 0].max() - head[:, 0].min() > 0.15  # strokes of 20 cm commanded
     assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 10 cm apart
     assert head[:, 2].min() < 0.03  # the head reaches the floor (the tool frame is its bottom face)
+    assert np.percentile(f_up[in_contact], 95) < 20.0  # pressing near the -10 N limit, not chattering
