@@ -121,6 +121,7 @@ def test_broom_follower_keeps_its_offset(robot):
     broom = load_task(DATA / "broom_two_hands.yaml", robot)
     plan = plan_phase(broom, "execute", {})
     lead, left = plan.trajectories["broom"], plan.trajectories["left_hand"]
+    np.testing.assert_array_equal(left.tool_positions, left.positions)  # no tool: its own frame (logs, plots)
     grasps = _grasp_poses(lead, broom.tools["broom"].T_grasp_tool)
     for T_g, qf, pf in zip(grasps, left.quaternions, left.positions):
         np.testing.assert_allclose(pf, T_g[:3, 3] + T_g[:3, :3] @ [0.0, 0.0, 0.25], atol=1e-9)

@@ -20,7 +20,7 @@ velocities are differentiated from the sampled positions.
 from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -197,7 +197,8 @@ def follow(task: str, leader: FrameTrajectory, T_leader_follower: np.ndarray) ->
 
     R_l = np.array([quat_to_matrix(q) for q in leader.quaternions])
     path = ToolPath(leader.times, leader.positions, R_l)
-    return frame_trajectory(task, path, inverse(T_leader_follower))
+    traj = frame_trajectory(task, path, inverse(T_leader_follower))
+    return replace(traj, tool_positions=traj.positions.copy())  # a follower holds no tool: its own frame
 
 
 def _blend_from(traj: FrameTrajectory, T_world_start: np.ndarray) -> FrameTrajectory:
