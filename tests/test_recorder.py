@@ -200,3 +200,29 @@ def test_sigkilled_recorder_leaves_a_bag_readable_to_its_last_chunk(launch, grap
     assert info["custom_data"]["dropped:/storage_functions"] == "0"  # stored before the kill
     assert totals == [float(i) for i in range(len(totals))]  # a gap-free prefix, in order
     assert n_sent - per_chunk * 2 <= len(totals) < n_sent
+
+
+def test_a_sequence_jump_in_the_last_drain_after_shutdown_does_not_crash_the_summary():
+    """The final drain runs after rclpy's shutdown; a sequence number below the expected one (another
+    publisher) used to ask the graph then and crash with RCLError before the bag's summary (seen in a
+    demo run: no 'bag:' line, no analysis). Now: counted as several publishers, the gaps stop counting."""
+    from rclpy._rclpy_pybind11 import RCLError
+    from wbc_controller.recorder_node import RecorderNode, _TopicStats
+
+    class ShutDown:
+        def count_publishers(self, topic):
+            raise RCLError("rcl node's context is invalid")
+
+    class Running:
+        def count_publishers(self, topic):
+            return 1
+
+    st = _TopicStats()
+    assert RecorderNode._sequence_jump(Running(), "/joint_states", st, 10, 12) == 13
+    assert st.gaps == 2  # one publisher: a gap is a drop
+    assert RecorderNode._sequence_jump(Running(), "/joint_states", st, 13, 3) == 4
+    assert st.single_publisher  # a restarted publisher, still one
+    assert RecorderNode._sequence_jump(ShutDown(), "/joint_states", st, 4, 1) == 2
+    assert not st.single_publisher
+    assert RecorderNode._sequence_jump(ShutDown(), "/joint_states", st, 2, 9) == 10
+    assert st.gaps == 2  # no more gaps counted once several publishers are assumed

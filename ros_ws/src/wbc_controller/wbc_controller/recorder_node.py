@@ -195,7 +195,10 @@ class RecorderNode(Node):
             st.gaps += seq - expected
         elif expected and seq < expected:
             # sequence numbers are per publisher: with several, gaps say nothing
-            st.single_publisher = self.count_publishers(topic) <= 1
+            try:
+                st.single_publisher = self.count_publishers(topic) <= 1
+            except RCLError:  # the last drain, after the shutdown: the graph cannot be asked any more,
+                st.single_publisher = False  # so count no gaps rather than crash before the summary
         return seq + 1
 
     def _fail(self, topic: str, reason: str) -> None:
