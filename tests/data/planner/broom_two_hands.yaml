@@ -6,10 +6,10 @@
 # Table 7.1 frame of the broom, at the head: z up (the floor normal; pressing force limited to -10 N along
 # z), x the sweeping direction, y along the head. Its soft rotation (10 Nm/rad about y) leaves the stick's
 # inclination free. The frame is fixed to the broom with the stick 50 deg from the vertical (the start pose
-# of config/sim_broom.yaml): the broom's grasp frame turned by -130 deg about its y axis (the head's long
+# of the first two-handed try): the broom's grasp frame turned by -130 deg about its y axis (the head's long
 # axis); this frame is the sim's broom_tcp (x along the stick, into the floor) turned by -40 deg about y.
 # The left hand holds the stick 25 cm below the right hand (hand-tool contacts are excluded in the sim, so
-# the second hand guides without a second weld). Start: ./run.sh --task broom (loads config/sim_broom.yaml).
+# the second hand guides without a second weld).
 name: broom
 description: "Sweep the floor! -- both arms, torso, base; broom pressed with at most 10 N"
 actuators: [left_arm, right_arm, torso, base]
