@@ -191,9 +191,14 @@ class _Active:
 
     def __post_init__(self) -> None:
         self.cartesian = {t.name: o for lvl in self.levels for t, o in lvl if isinstance(o, CartesianImpedance)}
-        self.payloads = tuple((t.frame, float(p["payload_mass"]), tuple(float(p.get(f"payload_com_{a}", 0.0)) for a in "xyz"))
-                              for lvl in self.levels for t, _ in lvl
-                              for p in (dict(t.parameters),) if p.get("payload_mass", 0.0) > 0.0)
+        payloads = []
+        for lvl in self.levels:
+            for t, _ in lvl:
+                p = dict(t.parameters)
+                if p.get("payload_mass", 0.0) > 0.0:
+                    com = (p.get("payload_com_x", 0.0), p.get("payload_com_y", 0.0), p.get("payload_com_z", 0.0))
+                    payloads.append((t.frame, float(p["payload_mass"]), tuple(float(v) for v in com)))
+        self.payloads = tuple(payloads)
         self.n_tasks = len({t.name for lvl in self.levels for t, _ in lvl})
 
 
@@ -463,8 +468,8 @@ class WholeBodyController:
         """The held tools' masses in the model; while a switch blends, the old ones weigh (1 - s) and the
         new ones s (gravity is linear in the masses, so g blends like the hierarchy's torques)."""
         payloads = self._active.payloads
-        if self._blend is not None and self._previous is not None and self._blend.value(t) < 1.0:
-            s = self._blend.value(t)
+        s = self._blend.value(t) if self._blend is not None and self._previous is not None else 1.0
+        if s < 1.0:
             payloads = tuple((f, (1.0 - s) * m, c) for f, m, c in self._previous.payloads) + \
                 tuple((f, s * m, c) for f, m, c in payloads)
         if payloads != self._payloads:
