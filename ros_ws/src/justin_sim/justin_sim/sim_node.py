@@ -31,6 +31,8 @@ from __future__ import annotations
 
 import array
 import math
+import signal
+import threading
 import time
 from dataclasses import fields
 from functools import partial
@@ -46,6 +48,7 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
+from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import JointState
 from std_srvs.srv import Trigger
@@ -134,6 +137,7 @@ class SimNode(Node):
 
     def __init__(self) -> None:
         super().__init__("justin_sim")
+        self._stop = threading.Event()  # run() takes the one SIGINT/SIGTERM set
         docs = _field_docs(SimConfig)
         defaults = SimConfig()
         for f in fields(SimConfig):
@@ -383,23 +387,28 @@ class SimNode(Node):
             print(f"justin_sim: rendered {self.frames.close()}", flush=True)
             self.frames = None
 
-    def run(self, executor: SingleThreadedExecutor) -> None:
+    def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+        """Step and serve callbacks until ``stop`` is set (SIGINT/SIGTERM) or rclpy shuts down."""
+        self._stop = stop
         if self.mode == "lockstep":
             self._run_lockstep(executor)
         else:
             self._run_realtime(executor)
+
+    def _running(self) -> bool:
+        return rclpy.ok(context=self.context) and not self._stop.is_set()
 
     def _run_lockstep(self, executor: SingleThreadedExecutor) -> None:
         # Until the first command arrives the first state is published again and again and physics
         # waits (a controller may be discovered seconds late: Fast DDS re-announces every 3 s); from
         # then on a missing command is waited for at most lockstep_timeout.
         self._waiting_for_controller = True
-        while rclpy.ok(context=self.context):
+        while self._running():
             self.publish_state()
             t_state = self.sim.time
             now = time.monotonic()
             deadline, republish = now + self.lockstep_timeout, now + LOCKSTEP_REPUBLISH_PERIOD
-            while rclpy.ok(context=self.context):
+            while self._running():
                 if self._released_stamp is not None and abs(self._released_stamp - t_state) < 0.5e-6:
                     self._waiting_for_controller = False
                     break
@@ -419,7 +428,7 @@ class SimNode(Node):
         dt_wall = self.config.timestep / self.real_time_factor if paced else 0.0
         next_step = time.monotonic()
         k = 0
-        while rclpy.ok(context=self.context):
+        while self._running():
             executor.spin_once(timeout_sec=0.0)
             self.step()
             k += 1
@@ -429,21 +438,27 @@ class SimNode(Node):
                 continue
             next_step += dt_wall
             # Wait for the next step by serving callbacks (commands, timers) until it is due.
-            while (remaining := next_step - time.monotonic()) > 0.0:
+            while (remaining := next_step - time.monotonic()) > 0.0 and not self._stop.is_set():
                 executor.spin_once(timeout_sec=remaining)
             if remaining < -0.1:  # far behind (e.g. the machine stalled): do not try to catch up
                 next_step = time.monotonic()
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    # SIGINT/SIGTERM set a flag the loop polls. rclpy's handlers would raise KeyboardInterrupt
+    # wherever the loop is; inside a take, rclpy turns it into "RuntimeError: Unable to convert
+    # call argument '0'" and the node exits with 1 (wbc_controller.stop_signals does the same).
+    stop = threading.Event()
+    for sig in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(sig, lambda _signum, _frame: stop.set())
+    rclpy.init(args=args, signal_handler_options=SignalHandlerOptions.NO)
     node = None
     try:
         node = SimNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        node.run(executor)
-    except (KeyboardInterrupt, ExternalShutdownException):
+        node.run(executor, stop)
+    except ExternalShutdownException:
         pass
     except RCLError:
         if rclpy.ok():  # a real failure, not a publish racing the shutdown of a signal

@@ -33,6 +33,7 @@ from rclpy.action import ActionServer, CancelResponse, GoalResponse
 from rclpy.callback_groups import MutuallyExclusiveCallbackGroup, ReentrantCallbackGroup
 from rclpy.executors import ExternalShutdownException, MultiThreadedExecutor
 from rclpy.node import Node
+from wbc_controller.stop_signals import init_with_stop_event
 from wbc_msgs.action import ExecuteTask
 from wbc_msgs.msg import (
     CartesianTrajectory,
@@ -394,14 +395,15 @@ class PlannerNode(Node):
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    stop = init_with_stop_event(args)
     node = None
     try:
         node = PlannerNode()
         executor = MultiThreadedExecutor(num_threads=3)
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
         pass
     except (ValueError, OSError, KeyError) as err:
         print(f"task_planner: {err}", flush=True)

@@ -47,6 +47,7 @@ from wbc_msgs.srv import SetHierarchy
 from .environment import load_environment
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
 from .model import ConfigError
+from .stop_signals import init_with_stop_event
 from .tasks import icr
 from .trajectory import CartesianTrajectory as Trajectory
 from .trajectory import TrajectoryError, TrajectoryPoint
@@ -428,14 +429,15 @@ def _quat_xyzw(R: np.ndarray) -> np.ndarray:
 
 
 def main(args: list[str] | None = None) -> None:
-    rclpy.init(args=args)
+    stop = init_with_stop_event(args)
     node = None
     try:
         node = ControllerNode()
         executor = SingleThreadedExecutor()
         executor.add_node(node)
-        executor.spin()
-    except (KeyboardInterrupt, ExternalShutdownException):
+        while not stop.is_set():
+            executor.spin_once(timeout_sec=0.1)
+    except ExternalShutdownException:
         pass
     except RCLError:
         if rclpy.ok():

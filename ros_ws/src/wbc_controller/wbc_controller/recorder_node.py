@@ -30,6 +30,7 @@ from rclpy.subscription import Subscription
 
 from .recording.bag_writer import BagError, BagWriter, reindex
 from .recording.msg_definitions import MessageDefinitionError
+from .stop_signals import init_with_stop_event
 
 DEFAULT_TOPICS = [
     "/clock",
@@ -259,7 +260,7 @@ def main(args: list[str] | None = None) -> None:
         n = reindex(Path(argv[1]))
         print(f"reindexed {argv[1]}: {n} messages")
         return
-    rclpy.init(args=args)
+    stop = init_with_stop_event(args)
     node = None
     try:
         node = RecorderNode()
@@ -268,13 +269,13 @@ def main(args: list[str] | None = None) -> None:
         # Sleep, then empty all queues: one wake-up per take_period (20 ms) instead of one per
         # message. The queues (queue_depth, 1000) hold a second at 1 kHz.
         next_service = time.monotonic()
-        while rclpy.ok():
+        while not stop.is_set():
             time.sleep(node.take_period)
             node.drain()
             if time.monotonic() >= next_service:
                 next_service += SERVICE_PERIOD
                 executor.spin_once(timeout_sec=0)
-    except (KeyboardInterrupt, ExternalShutdownException):
+    except ExternalShutdownException:
         pass
     except RCLError:
         if rclpy.ok():  # a real failure, not an executor round racing the shutdown by a signal
