@@ -128,3 +128,52 @@ def test_a_held_tool_is_controlled_at_its_own_frame(robot):
     assert task.target.isApprox(T, 1e-12)
     with pytest.raises(ConfigError, match="rigid transform"):
         CartesianImpedance(robot, "left_tcp", tcp=pin.SE3(2.0 * np.eye(3), np.zeros(3)))
+
+
+def _moving(pose: pin.SE3, velocity: np.ndarray, dt: float) -> pin.SE3:
+    """``pose`` moved for ``dt`` with the constant world-frame velocity (v, w)."""
+    return pin.SE3(pin.exp3(velocity[3:] * dt) @ pose.rotation, pose.translation + velocity[:3] * dt)
+
+
+def test_a_moving_target_adds_its_motion_to_the_error_rate(robot):
+    """x_dot is the time derivative of the error coordinates when robot AND target move (central
+    finite differences), and F = f_spring - D x_dot: the damping acts on the error rate."""
+    rng = np.random.default_rng(22)
+    task = _task(robot)
+    worst = 0.0
+    for _ in range(8):
+        y, y_dot = robot.random_configuration(rng), rng.normal(size=robot.nv)
+        target, vel = pin.SE3(pin.exp3(rng.normal(size=3) * 0.8), rng.normal(size=3)), rng.normal(size=6)
+        task.set_target(target, vel)
+        ev = task.evaluate(robot.state(y, y_dot))
+        h = 1e-6
+        x = []
+        for s in (h, -h):
+            task.set_target(_moving(target, vel, s))
+            x.append(task.evaluate(robot.state(y + s * y_dot)).x)
+        worst = max(worst, np.max(np.abs((x[0] - x[1]) / (2 * h) - ev.x_dot)))
+        spring = np.minimum(np.maximum(-task.k * ev.x, task.lo), task.hi)
+        assert np.allclose(ev.F, spring - ev.D @ ev.x_dot, atol=1e-12)
+        assert not np.allclose(ev.x_dot, ev.J @ y_dot)  # the target's part is there
+    assert worst < 1e-6
+
+
+def test_a_tool_keeping_pace_with_its_target_feels_no_damping(robot):
+    """On the target (zero error) and moving with it: no force at all. The same motion towards a
+    fixed target is damped (-D J y_dot), as is the regulation case of (3.54)."""
+    rng = np.random.default_rng(23)
+    task = _task(robot)
+    y, y_dot = robot.random_configuration(rng), rng.normal(size=robot.nv)
+    st = robot.state(y, y_dot)
+    task.set_target_from_state(st)
+    fixed = task.evaluate(st)
+    assert np.allclose(fixed.x_dot, fixed.J @ y_dot) and np.linalg.norm(fixed.F) > 1.0
+    pose = task.pose(st)
+    twist_local = fixed.J @ y_dot  # at zero error J is the LOCAL tool twist (v, w)
+    task.set_target(pose, np.concatenate([pose.rotation @ twist_local[:3], pose.rotation @ twist_local[3:]]))
+    ev = task.evaluate(st)
+    assert np.max(np.abs(ev.x_dot)) < 1e-12 and np.max(np.abs(ev.F)) < 1e-10
+    task.set_target(pose, np.zeros(6))  # zeros: a fixed target again
+    assert np.allclose(task.evaluate(st).F, fixed.F, atol=1e-14)
+    with pytest.raises(ValueError, match="target velocity must be 6 finite values"):
+        task.set_target(pose, [0.0, np.nan, 0.0, 0.0, 0.0, 0.0])

@@ -57,6 +57,26 @@ def test_trajectory_interpolates_through_its_points_smoothly():
         CartesianTrajectory([_point(math.nan, 0.0)])
 
 
+def test_trajectory_velocity_is_the_derivative_of_its_pose():
+    """sample(t) gives the pose and its world-frame (v, w): central differences of the spline and
+    the slerp agree; zero before the first and after the last point."""
+    q = (0.1, -0.3, 0.4, 0.86)
+    q = tuple(np.array(q) / np.linalg.norm(q))
+    traj = CartesianTrajectory([_point(1.0, 0.0, v=(0.2, -0.1, 0.3)), _point(1.7, 0.4, v=(0.5, 0.0, 0.0), quat=q),
+                                _point(2.5, 0.1)])
+    h, worst = 1e-6, 0.0
+    for t in np.linspace(1.01, 2.49, 40):
+        pose, vel = traj.sample(t)
+        assert np.allclose(pose.homogeneous, traj.pose(t).homogeneous, atol=0.0)
+        a, b = traj.pose(t - h), traj.pose(t + h)
+        v_fd = (b.translation - a.translation) / (2 * h)
+        w_fd = pin.log3(b.rotation @ a.rotation.T) / (2 * h)  # world frame: R(t+h) = exp(w 2h) R(t-h)
+        worst = max(worst, np.max(np.abs(np.concatenate([v_fd, w_fd]) - vel)))
+    assert worst < 1e-6
+    for t in (0.5, 1.0, 2.5, 3.0):
+        assert np.all(traj.sample(t)[1] == 0.0)
+
+
 def test_hierarchy_switch_has_no_torque_jump():
     config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml", coupling_compensation=False)
     ctl = WholeBodyController(config, load_hierarchy(DEFAULT))

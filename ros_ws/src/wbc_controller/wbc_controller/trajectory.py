@@ -52,17 +52,25 @@ class CartesianTrajectory:
 
     def pose(self, t: float) -> pin.SE3:
         """Desired pose at time ``t`` [s]."""
+        return self.sample(t)[0]
+
+    def sample(self, t: float) -> tuple[pin.SE3, np.ndarray]:
+        """Desired pose at time ``t`` [s] and its velocity: (6,) world-frame linear [m/s] and angular
+        [rad/s] velocity, the time derivatives of the spline and the slerp (zero outside the points)."""
         times = self.times
         if t <= times[0]:
-            return pin.SE3(self.rotations[0], self.positions[0])
+            return pin.SE3(self.rotations[0], self.positions[0]), np.zeros(6)
         if t >= times[-1]:
-            return pin.SE3(self.rotations[-1], self.positions[-1])
+            return pin.SE3(self.rotations[-1], self.positions[-1]), np.zeros(6)
         k = int(np.searchsorted(times, t, side="right")) - 1
         h = times[k + 1] - times[k]
         s = (t - times[k]) / h
+        p0, p1, v0, v1 = self.positions[k], self.positions[k + 1], self.velocities[k], self.velocities[k + 1]
         h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
-        p = (h00 * self.positions[k] + h10 * h * self.velocities[k]
-             + h01 * self.positions[k + 1] + h11 * h * self.velocities[k + 1])
+        p = h00 * p0 + h10 * h * v0 + h01 * p1 + h11 * h * v1
+        d00, d10, d11 = 6 * s**2 - 6 * s, 3 * s**2 - 4 * s + 1, 3 * s**2 - 2 * s  # d/ds; d01 = -d00
+        v = (d00 * (p0 - p1) + d10 * h * v0 + d11 * h * v1) / h
         R0, R1 = self.rotations[k], self.rotations[k + 1]
-        R = R0 @ pin.exp3(s * pin.log3(R0.T @ R1))
-        return pin.SE3(R, p)
+        phi = pin.log3(R0.T @ R1)  # R(s) = R0 exp(s phi): body rate phi / h, world rate R(s) phi / h = R0 phi / h
+        R = R0 @ pin.exp3(s * phi)
+        return pin.SE3(R, p), np.concatenate([v, R0 @ phi / h])

@@ -428,7 +428,7 @@ class WholeBodyController:
         for name, traj in self._trajectories.items():
             task = self._active.cartesian.get(name)
             if task is not None:
-                task.set_target(traj.pose(t))
+                task.set_target(*traj.sample(t))
         tau_h, ratios, level_storages, evals = self._evaluate(self._active, state, dt, report)
         progress = 1.0
         if self._blend is not None and self._previous is not None:

@@ -26,7 +26,7 @@ class TaskEvaluation:
         name: task name.
         x: (m,) task coordinates (or error coordinates where x is not a vector space; see the task).
         J: (m, n) Jacobian w.r.t. y_dot of the reduced model (n = robot.nv).
-        x_dot: (m,) = J y_dot.
+        x_dot: (m,) rate of x: J y_dot (minus the target's motion where a task tracks a moving target).
         F: (m,) task force including damping, -(dV/dx)^T - D x_dot (possibly saturated, see task).
         tau: (n,) = J^T F [N, Nm].
         potential: V [J].

@@ -21,6 +21,13 @@ so the commanded tool-frame force/torque respects the limits exactly for any pos
 velocity (Table 7.1, e.g. window wiper x in [-inf, +10] N).  Damping: double diagonalization of
 the reflected inertia (J M^-1 J^T)^-1 and the nominal stiffness (3.23), in the diagonal-stiffness
 form of ``DiagonalStiffnessDamping`` (one symmetric 6x6 eigendecomposition per cycle).
+
+A target that moves (a trajectory x_des(t), given with its velocity) adds its own part to the
+error rate: x_dot = J y_dot - (R^T v_des ; Jlog3 R^T w_des), R the tool's rotation, v_des, w_des
+its world-frame velocity. The damping acts on that error rate, the tracking form of (3.54) that
+Sec. 2.2.1 points to: a fixed target gives -D J y_dot exactly, while along a stroke the damping
+no longer drags the tool back (nor, through the off-diagonal terms of D, off the surface it
+presses on).
 The Jacobian is one 6x6 product J = T J_local with T = [[I, [e_p]x], [0, Jlog3]].
 
 A held tool (Table 7.1: stiffness and limits along the TOOL axes, about the tool's origin) is a
@@ -126,15 +133,29 @@ class CartesianImpedance(Task):
         self._damping = DiagonalStiffnessDamping(self.k, self.xi)
         self._T0 = np.eye(6)  # T = [[I, [e_p]x], [0, Jlog3]] (filled per cycle)
         self._target = pin.SE3.Identity()
+        self._target_velocity: np.ndarray | None = None  # (6,) world-frame v, w of the target; None = fixed
 
     @property
     def target(self) -> pin.SE3:
         """Desired pose of the tool frame in world (a copy)."""
         return pin.SE3(self._target)
 
-    def set_target(self, transform_world_target: pin.SE3) -> None:
-        """Set the desired tool pose (copied in)."""
+    @property
+    def target_velocity(self) -> np.ndarray:
+        """(6,) world-frame linear and angular velocity of the target (a copy; zero for a fixed one)."""
+        return np.zeros(6) if self._target_velocity is None else self._target_velocity.copy()
+
+    def set_target(self, transform_world_target: pin.SE3, velocity=None) -> None:
+        """Set the desired tool pose (copied in) and, for a moving target, its (6,) world-frame linear
+        [m/s] and angular [rad/s] velocity; None or zeros = a fixed target."""
         self._target = pin.SE3(transform_world_target)
+        if velocity is None:
+            self._target_velocity = None
+            return
+        v = np.array(velocity, dtype=float)
+        if v.shape != (6,) or not np.all(np.isfinite(v)):
+            raise ValueError(f"{self.name}: target velocity must be 6 finite values, got {velocity!r}")
+        self._target_velocity = v if np.any(v) else None
 
     def pose(self, state: RobotState) -> pin.SE3:
         """World pose of the controlled (tool) frame at ``state`` (a copy)."""
@@ -144,6 +165,7 @@ class CartesianImpedance(Task):
     def set_target_from_state(self, state: RobotState) -> None:
         """Desired pose = current pose (zero error)."""
         self._target = self.pose(state)
+        self._target_velocity = None
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         oMf = state.data.oMf[self.frame_id]
@@ -167,6 +189,10 @@ class CartesianImpedance(Task):
         V = -float(f_spring.dot(x + self._half_inv_k * f_spring))  # sum of -f e - f^2 / (2 k)
         D = self._damping(J.dot(state.M_inv).dot(J.T))  # (3.23) on Lambda = (J M^-1 J^T)^-1
         x_dot = J.dot(state.y_dot)
+        if self._target_velocity is not None:  # the error rate of a moving target (see the module doc)
+            Rt = (self._target.rotation @ R_e).T  # world -> tool
+            x_dot[:3] -= Rt.dot(self._target_velocity[:3])
+            x_dot[3:] -= T[3:, 3:].dot(Rt.dot(self._target_velocity[3:]))
         F = f_spring - D.dot(x_dot)
         if self._limited:
             F = np.minimum(np.maximum(F, self.lo), self.hi)
