@@ -104,9 +104,9 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
         print(f"stroke z={z}: blade centre y {centre[:, 1].min():.3f}..{centre[:, 1].max():.3f} m, "
               f"blade swept y {row[:, 1].min():.3f}..{row[:, 1].max():.3f} m")
         assert row[:, 1].min() <= -0.35 and row[:, 1].max() >= 0.05
-        # the blade travelled, not just its width (0.40 m commanded; with the wiper's weight compensated the
-        # centre travelled 0.28 m at z = 1.3 m on 2026-12-18, 0.3 m or more before)
-        assert centre[:, 1].max() - centre[:, 1].min() > 0.25
+        # the blade travelled the stroke, not just its width (0.40 m commanded; 0.39-0.40 m on 2026-12-18 with
+        # the damping on the error rate, 0.28 m when the damping dragged the blade behind its reference)
+        assert centre[:, 1].max() - centre[:, 1].min() > 0.35
 
 
 def test_blocked_approach_is_a_local_minimum_answered_by_a_retry_then_abort(launch, graph):
@@ -128,7 +128,7 @@ def test_blocked_approach_is_a_local_minimum_answered_by_a_retry_then_abort(laun
     duration = float(sc.decisions[2][2].split(": ")[1].split(" s")[0])
     print(f"approach {duration:.2f} s from {t_phase:.2f} s, local minimum at {t_detect:.2f} s "
           f"({t_detect - t_phase - duration:.2f} s after the reference stopped)")
-    assert 0.8 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 1.76 s
+    assert 0.8 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 1.36 s (2026-12-18)
 
 
 
