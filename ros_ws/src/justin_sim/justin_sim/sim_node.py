@@ -45,7 +45,6 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped, TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy._rclpy_pybind11 import RCLError
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
@@ -460,9 +459,6 @@ def main(args: list[str] | None = None) -> None:
         node.run(executor, stop)
     except ExternalShutdownException:
         pass
-    except RCLError:
-        if rclpy.ok():  # a real failure, not a publish racing the shutdown of a signal
-            raise
     except SimError as err:
         print(f"justin_sim: {err}", flush=True)
         raise SystemExit(2) from None

@@ -198,7 +198,7 @@ class RecorderNode(Node):
             # sequence numbers are per publisher: with several, gaps say nothing
             try:
                 st.single_publisher = self.count_publishers(topic) <= 1
-            except RCLError:  # the last drain, after the shutdown: the graph cannot be asked any more,
+            except RCLError:  # the last drain after an external shutdown: the graph cannot be asked,
                 st.single_publisher = False  # so count no gaps rather than crash before the summary
         return seq + 1
 
@@ -277,9 +277,6 @@ def main(args: list[str] | None = None) -> None:
                 executor.spin_once(timeout_sec=0)
     except ExternalShutdownException:
         pass
-    except RCLError:
-        if rclpy.ok():  # a real failure, not an executor round racing the shutdown by a signal
-            raise
     except BagError as err:
         print(f"recorder: {err}", flush=True)
         raise SystemExit(2) from None
