@@ -21,6 +21,7 @@ so the commanded tool-frame force/torque respects the limits exactly for any pos
 velocity (Table 7.1, e.g. window wiper x in [-inf, +10] N).  Damping: double diagonalization of
 the reflected inertia (J M^-1 J^T)^-1 and the nominal stiffness (3.23), in the diagonal-stiffness
 form of ``DiagonalStiffnessDamping`` (one symmetric 6x6 eigendecomposition per cycle).
+The Jacobian is one 6x6 product J = T J_local with T = [[I, [e_p]x], [0, Jlog3]].
 
 A target that moves (a trajectory x_des(t), given with its velocity) adds its own part to the
 error rate: x_dot = J y_dot - (R^T v_des ; Jlog3 R^T w_des), R the tool's rotation, v_des, w_des
@@ -28,7 +29,6 @@ its world-frame velocity. The damping acts on that error rate, the tracking form
 Sec. 2.2.1 points to: a fixed target gives -D J y_dot exactly, while along a stroke the damping
 no longer drags the tool back (nor, through the off-diagonal terms of D, off the surface it
 presses on).
-The Jacobian is one 6x6 product J = T J_local with T = [[I, [e_p]x], [0, Jlog3]].
 
 A held tool (Table 7.1: stiffness and limits along the TOOL axes, about the tool's origin) is a
 constant ``tcp`` transform of the tool frame in the model frame: the task then controls
@@ -139,11 +139,6 @@ class CartesianImpedance(Task):
     def target(self) -> pin.SE3:
         """Desired pose of the tool frame in world (a copy)."""
         return pin.SE3(self._target)
-
-    @property
-    def target_velocity(self) -> np.ndarray:
-        """(6,) world-frame linear and angular velocity of the target (a copy; zero for a fixed one)."""
-        return np.zeros(6) if self._target_velocity is None else self._target_velocity.copy()
 
     def set_target(self, transform_world_target: pin.SE3, velocity=None) -> None:
         """Set the desired tool pose (copied in) and, for a moving target, its (6,) world-frame linear
