@@ -418,7 +418,9 @@ class WholeBodyController:
         poses and wrenches (empty then): a node that publishes them at a decimated rate computes
         them only in the cycles it publishes.
         """
-        self._apply_payloads(t)
+        blending = self._blend is not None and self._previous is not None
+        progress = self._blend.value(t) if blending else 1.0
+        self._apply_payloads(progress)
         state = self.last_state = self.robot.state(y, y_dot)
         # springs of tasks that have not run yet start relaxed at the current state -- also those of a
         # hierarchy that is being blended out before it ever ran (a switch before the first cycle)
@@ -430,9 +432,7 @@ class WholeBodyController:
             if task is not None:
                 task.set_target(*traj.sample(t))
         tau_h, ratios, level_storages, evals = self._evaluate(self._active, state, dt, report)
-        progress = 1.0
-        if self._blend is not None and self._previous is not None:
-            progress = self._blend.value(t)
+        if blending:
             if progress >= 1.0:
                 self._previous = self._blend = None
             else:
@@ -464,11 +464,10 @@ class WholeBodyController:
         out.leg_lengths.update(legs)
         return out
 
-    def _apply_payloads(self, t: float) -> None:
-        """The held tools' masses in the model; while a switch blends, the old ones weigh (1 - s) and the
-        new ones s (gravity is linear in the masses, so g blends like the hierarchy's torques)."""
+    def _apply_payloads(self, s: float) -> None:
+        """The held tools' masses in the model; while a switch blends (progress ``s`` < 1), the old ones
+        weigh (1 - s) and the new ones s (gravity is linear in the masses, so g blends like the torques)."""
         payloads = self._active.payloads
-        s = self._blend.value(t) if self._blend is not None and self._previous is not None else 1.0
         if s < 1.0:
             payloads = tuple((f, (1.0 - s) * m, c) for f, m, c in self._previous.payloads) + \
                 tuple((f, s * m, c) for f, m, c in payloads)
