@@ -212,3 +212,39 @@ def test_lazy_coriolis_of_a_stale_state_leaves_the_newer_state_intact(robot):
     np.testing.assert_allclose(C_old, ref.C, rtol=1e-12, atol=1e-12)
     L = new.M_cholesky
     np.testing.assert_allclose(L @ L.T, new.M, rtol=1e-12, atol=1e-12)
+
+
+def test_closed_loop_inertia_of_an_admittance_base(robot):
+    """base_inertia: M = diag(M_adm, M_qq) (5.16) with its inverse and Cholesky factor, C its Christoffel
+    matrix: C y_dot = M_dot y_dot - d/dy (1/2 y_dot^T M y_dot) (Lagrange), by central differences."""
+    rng = np.random.default_rng(7)
+    m_adm = np.array([150.0, 120.0, 30.0])
+    nb = robot.n_base
+    for _ in range(5):
+        y = robot.random_configuration(rng)
+        yd = rng.normal(size=robot.nv)
+        phys = robot.state(y, yd)
+        M_phys, C_phys = phys.M.copy(), phys.C.copy()
+        st = robot.state(y, yd, base_inertia=m_adm)
+        assert np.array_equal(st.M[:nb, :nb], np.diag(m_adm))
+        assert not np.any(st.M[:nb, nb:]) and not np.any(st.M[nb:, :nb])
+        assert np.array_equal(st.M[nb:, nb:], M_phys[nb:, nb:])
+        assert np.array_equal(st.M_physical, M_phys)
+        assert np.allclose(st.M_inv @ st.M, np.eye(robot.nv), atol=1e-9)
+        assert np.allclose(st.M_cholesky @ st.M_cholesky.T, st.M, atol=1e-9)
+        assert np.array_equal(st.C_physical, C_phys)
+
+        def M_bar(z):
+            return robot.state(z, base_inertia=m_adm).M.copy()
+
+        h = 1e-6
+        Mdot = (M_bar(y + h * yd) - M_bar(y - h * yd)) / (2 * h)
+        grad_T = np.array([(yd @ M_bar(y + h * e) @ yd - yd @ M_bar(y - h * e) @ yd) / (4 * h) for e in np.eye(robot.nv)])
+        C = robot.state(y, yd, base_inertia=m_adm).C
+        assert np.max(np.abs(C @ yd - (Mdot @ yd - grad_T))) < 1e-6 * max(1.0, np.max(np.abs(Mdot)))
+        assert np.max(np.abs(Mdot - C - C.T)) < 1e-6 * max(1.0, np.max(np.abs(Mdot)))  # (2.7)
+        assert not np.any(C[:nb]) and not np.any(C[:, :nb])
+    y = robot.neutral()
+    for bad in ([150.0, 150.0], [150.0, -1.0, 30.0], [150.0, float("nan"), 30.0]):
+        with pytest.raises(StateError, match="base_inertia"):
+            robot.state(y, base_inertia=bad)

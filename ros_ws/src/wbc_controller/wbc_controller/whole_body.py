@@ -2,7 +2,9 @@
 
 Composition:
 - the task hierarchy (Ch. 3 tasks in Ch. 4 null-space levels, :mod:`.hierarchy`) gives the
-  whole-body torque tau_h (n,) in y = (r, q);
+  whole-body torque tau_h (n,) in y = (r, q), with the closed-loop inertia (5.16)
+  M_bar = diag(M_adm, M_qq) (Sec. 5.3; ``RobotState`` ``base_inertia``) in every reflected inertia
+  and projector;
 - its base part drives the admittance (5.1) whose velocity is the base command; the upper-body
   torque adds gravity, the coupling compensation (5.14) with r_ddot from (5.15) and joint damping
   (:class:`.compliance.AdmittanceImpedanceController`);
@@ -421,7 +423,7 @@ class WholeBodyController:
         blending = self._blend is not None and self._previous is not None
         progress = self._blend.value(t) if blending else 1.0
         self._apply_payloads(progress)
-        state = self.last_state = self.robot.state(y, y_dot)
+        state = self.last_state = self.robot.state(y, y_dot, base_inertia=self.config.admittance_mass)
         # springs of tasks that have not run yet start relaxed at the current state -- also those of a
         # hierarchy that is being blended out before it ever ran (a switch before the first cycle)
         for active in (self._active, self._previous):
@@ -440,7 +442,7 @@ class WholeBodyController:
                 tau_h = (1.0 - progress) * old + progress * tau_h
         V_total = float(sum(V for _, V, _ in level_storages))
         tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
-        out = self.admittance.update(state.M, state.C, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
+        out = self.admittance.update(state.M_physical, state.C_physical, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
         saturated = int(np.count_nonzero(np.abs(out.tau_q) > self.tau_max))
         tau_l = np.minimum(np.maximum(out.tau_q, self._neg_tau_max), self.tau_max).tolist()  # = np.clip
         v_base = out.base_velocity_command.tolist()

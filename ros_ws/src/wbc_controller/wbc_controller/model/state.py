@@ -87,15 +87,27 @@ class RobotState:
     Attributes (all read-only numpy arrays):
         y, y_dot: (n,) generalized coordinates and velocities.
         q_pin, v_pin: Pinocchio configuration/velocity of the reduced model.
-        M: (n, n) inertia S^T M S [kg, kg m, kg m^2].
-        C: (n, n) Christoffel Coriolis/centrifugal matrix S^T C S.
+        M: (n, n) inertia the control law shapes: S^T M S [kg, kg m, kg m^2], or with
+            ``base_inertia`` the closed-loop inertia of a velocity-controlled base (see below).
+        C: (n, n) Christoffel Coriolis/centrifugal matrix of M (S^T C S without ``base_inertia``).
         g: (n,) gravity torques S^T g [N, Nm].
         M_inv: (n, n) inverse of M (one Cholesky per cycle, shared by every task).
         M_cholesky: (n, n) lower Cholesky factor L of M = L L^T (the same factorization).
+        M_physical, C_physical: S^T M S and S^T C S of the robot (M, C themselves without
+            ``base_inertia``).
         data: the Pinocchio ``Data`` holding the computed kinematics (do not modify): joint
             placements oMi, frame placements oMf, joint Jacobians J (WORLD), M, g of the
-            Pinocchio model (C once ``C`` was read).  (Not filled: nle, centroidal quantities,
+            Pinocchio model (C of the last ``C`` or ``C_physical`` read).  (Not filled: nle, centroidal quantities,
             energies -- call the Pinocchio algorithm on your own Data if you need them.)
+
+    ``base_inertia`` (n_base,) [kg, kg, kg m^2]: the planar base is velocity-controlled through the
+    admittance (5.1) and the upper body gets the coupling compensation (5.14). The closed loop is
+    then (5.16) with M_bar = diag(M_adm, M_qq) -- no coupling, the admittance's constant inertia for
+    the base -- and C_bar = diag(0, C_qq(q, q_dot)), its Christoffel matrix (M_qq depends on q only).
+    Sec. 5.2 and Ch. 4 are applied to that system (Sec. 5.3), so the reflected inertias and the
+    dynamically consistent projectors of every task use M_bar, not the physical M: with the
+    physical M, lower-level torques reach the tool through the coupling M_qr the compensation
+    removed (measured: the window wiper's pressing force swung 0..20 N between strokes).
     """
 
     def __init__(
@@ -105,6 +117,7 @@ class RobotState:
         y_dot: np.ndarray,
         data: pin.Data | None = None,
         geom_data: pin.GeometryData | None = None,
+        base_inertia=None,
     ) -> None:
         n = robot.nv
         y = np.array(y, dtype=float)  # copies: the caller keeps its arrays
@@ -146,15 +159,27 @@ class RobotState:
         ST = robot._ST
         M = ST.dot(Mp).dot(S)  # ndarray.dot: ~2x less overhead than @ for small matrices
         g = ST.dot(gp)
+        M_phys = M
+        self._n_bar = 0
+        if base_inertia is not None:  # (5.16): M_bar = diag(M_adm, M_qq)
+            nb = robot.n_base
+            m = np.array(base_inertia, dtype=float).reshape(-1)
+            if nb == 0 or m.shape != (nb,) or not (np.all(np.isfinite(m)) and np.all(m > 0.0)):
+                raise StateError(f"base_inertia: expected {nb} finite values > 0 for the planar base, "
+                                 f"got {base_inertia!r}")
+            M = M_phys.copy()
+            M[:nb, :] = 0.0
+            M[:, :nb] = 0.0
+            M[range(nb), range(nb)] = m
+            self._n_bar = nb
         # M is SPD: one Cholesky per cycle, shared by every task (3.20: "inverting the joint
         # inertia matrix has to be done only once per sample time") and by the hierarchy
         self._llt = eigenpy.LLT(M)
         M_inv = self._llt.solve(robot._eye)
-        M.setflags(write=False)
-        g.setflags(write=False)
-        M_inv.setflags(write=False)
-        self.M, self.g, self.M_inv = M, g, M_inv
-        self._C = self._L = None
+        for a in (M, M_phys, g, M_inv):
+            a.setflags(write=False)
+        self.M, self.g, self.M_inv, self.M_physical = M, g, M_inv, M_phys
+        self._C = self._C_phys = self._L = None
         self._frame_J: dict[tuple[int, int], np.ndarray] = {}
         self._joint_J: dict[int, np.ndarray] = {}
         self._collisions: dict[float, CollisionDistances] = {}
@@ -163,16 +188,38 @@ class RobotState:
 
     @property
     def C(self) -> np.ndarray:
-        """(n, n) Christoffel Coriolis/centrifugal matrix S^T C S (2.7), computed on first read."""
+        """(n, n) Christoffel Coriolis/centrifugal matrix of M (2.7), computed on first read: S^T C S,
+        or with ``base_inertia`` C_bar = diag(0, C_qq) -- the physical Christoffel matrix at the
+        velocity with the base at rest, whose qq block has exactly the symbols of M_qq(q)."""
         C = self._C
         if C is None:
-            fresh = self._cycle is None or self._cycle == self.robot._cycle
-            # computeCoriolisMatrix also rewrites oMi and J: of this state's q into its own Data
-            # (same values), never into the Data a newer state owns
-            data = self.data if fresh else self.robot.model.createData()
-            pin.computeCoriolisMatrix(self.robot.model, data, self.q_pin, self.v_pin)
-            C = self._C = _ro(self.robot._ST.dot(data.C).dot(self.robot.S))
+            nb = self._n_bar
+            if nb == 0:
+                C = self._C = self.C_physical
+            else:
+                y_dot_q = self.y_dot.copy()
+                y_dot_q[:nb] = 0.0
+                C = self._coriolis(self.robot.S.dot(y_dot_q))
+                C[:nb, :] = 0.0
+                C[:, :nb] = 0.0
+                self._C = _ro(C)
         return C
+
+    @property
+    def C_physical(self) -> np.ndarray:
+        """(n, n) Christoffel Coriolis/centrifugal matrix S^T C S of the robot (2.7), on first read."""
+        C = self._C_phys
+        if C is None:
+            C = self._C_phys = _ro(self._coriolis(self.v_pin))
+        return C
+
+    def _coriolis(self, v_pin: np.ndarray) -> np.ndarray:
+        fresh = self._cycle is None or self._cycle == self.robot._cycle
+        # computeCoriolisMatrix also rewrites oMi and J: of this state's q into its own Data
+        # (same values), never into the Data a newer state owns
+        data = self.data if fresh else self.robot.model.createData()
+        pin.computeCoriolisMatrix(self.robot.model, data, self.q_pin, v_pin)
+        return self.robot._ST.dot(data.C).dot(self.robot.S)
 
     @property
     def M_cholesky(self) -> np.ndarray:
