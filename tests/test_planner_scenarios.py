@@ -90,7 +90,8 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
     print(f"tool x during execute {pts[:, 0].min():.4f}..{pts[:, 0].max():.4f} m (pane at 1.29 m)")
     # at the pane (front face 1.29 m): the tool frame is the blade's centre, and the blade turns about it
     # (10 Nm/rad about the vertical, Table 7.1) until one end carries the force: up to ~15 deg of a 0.3 m
-    # blade puts the centre 4 cm off the glass while that end still wipes (measured 1.262..1.290 m)
+    # blade puts the centre 4 cm off the glass while that end still wipes (measured 1.252..1.290 m; with the
+    # standing-base projectors the blade stays flatter: 1.284..1.2904 m, 2026-12-18)
     assert np.all(np.abs(pts[:, 0] - 1.29) < 0.045)
     # the wiped area: the blade (justin_sim's wiper_blade, 0.30 m along the tool y axis) swept over the pane
     from task_planner.geometry import quat_to_matrix
@@ -104,7 +105,7 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
         print(f"stroke z={z}: blade centre y {centre[:, 1].min():.3f}..{centre[:, 1].max():.3f} m, "
               f"blade swept y {row[:, 1].min():.3f}..{row[:, 1].max():.3f} m")
         assert row[:, 1].min() <= -0.35 and row[:, 1].max() >= 0.05
-        # the blade travelled the stroke, not just its width (0.40 m commanded; 0.38-0.40 m on 2026-12-18 with
+        # the blade travelled the stroke, not just its width (0.40 m commanded; 0.39-0.40 m on 2026-12-18 with
         # the damping on the error rate, 0.28 m when the damping dragged the blade behind its reference)
         assert centre[:, 1].max() - centre[:, 1].min() > 0.35
 
@@ -128,7 +129,7 @@ def test_blocked_approach_is_a_local_minimum_answered_by_a_retry_then_abort(laun
     duration = float(sc.decisions[2][2].split(": ")[1].split(" s")[0])
     print(f"approach {duration:.2f} s from {t_phase:.2f} s, local minimum at {t_detect:.2f} s "
           f"({t_detect - t_phase - duration:.2f} s after the reference stopped)")
-    assert 0.8 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 1.57 s (2026-12-18)
+    assert 0.8 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 1.40 s (2026-12-18)
 
 
 

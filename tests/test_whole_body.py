@@ -286,40 +286,41 @@ def test_a_held_tools_payload_blends_in_with_the_switch_and_is_compensated():
     assert ctl.spec.name == "broom"
 
 
-@pytest.mark.parametrize("with_base", [True, False])
-def test_lower_levels_do_not_reach_the_tool_in_the_closed_loop_with_the_admittance_base(with_base):
-    """(5.16): with the admittance (5.1) and the compensation (5.14) the robot moves as M_bar y_ddot =
-    tau_h, M_bar = diag(M_adm, M_qq). The projectors use M_bar, so a lower level changes the tool's
-    acceleration by nothing. The plant here is the physical one: the base accelerates as its
-    admittance commands, the upper body as the physical M, C, g under the commanded torques."""
+@pytest.mark.parametrize("lower", ["posture level", "joint damping"])
+def test_lower_levels_and_the_joint_damping_do_not_reach_the_tool_while_the_base_stands(lower):
+    """The projectors see the base standing (STANDING_BASE): with the base in its dead band, a lower
+    level -- and the joint damping on the lowest level (Fig. 6.3) -- changes the tool's acceleration
+    by nothing, so in contact it changes the tool's force by nothing. The plant is the physical one:
+    the base at rest (its admittance gets nothing), the upper body under the physical M, C, g and the
+    commanded torques (with the coupling compensation (5.14))."""
     joints = [f"torso_{i}" for i in (1, 2, 3)] + [f"{side}_arm_{i}" for side in ("left", "right") for i in range(1, 8)]
     posture = {"name": "posture", "type": "joint_impedance", "joints": joints, "stiffness": [200.0]}
     tool = {"name": "right_tcp", "type": "cartesian_impedance", "frame": "right_tcp"}
-    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml", base_force_threshold=(0.0, 0.0),
-                              max_base_speed=(1e3, 1e3), max_base_accel=(1e6, 1e6), platform_singularity=False,
-                              default_torque_limit=1e4)
+    if lower == "posture level":  # (levels, joint damping) without and with the lower part
+        cases = [([{"tasks": [tool]}], 0.0), ([{"tasks": [tool]}, {"tasks": [posture]}], 0.0)]
+    else:
+        cases = [([{"tasks": [tool]}, {"tasks": [posture]}], 0.0), ([{"tasks": [tool]}, {"tasks": [posture]}], 5.0)]
     accelerations = []
-    for levels in ([{"tasks": [tool]}], [{"tasks": [tool]}, {"tasks": [posture]}]):
+    for levels, joint_damping in cases:
+        config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml", base_force_threshold=(100.0, 100.0),
+                                  platform_singularity=False, default_torque_limit=1e4, joint_damping=joint_damping)
         ctl = WholeBodyController(config, spec_from_mapping({"name": "closed_loop", "projector_type": "augmented_dynamic",
                                                               "levels": levels}))
         robot = ctl.robot
         y0 = robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "right_arm_2": -0.4, "right_arm_4": -1.2})
         ctl.compute(y0, np.zeros_like(y0), 0.0, 0.001)  # springs relax at y0
         rng = np.random.default_rng(5)
-        y = y0 + 0.05 * rng.normal(size=y0.size) * np.r_[np.ones(3) if with_base else np.zeros(3), np.ones(y0.size - 3)]
-        out = ctl.compute(y, np.zeros_like(y), 0.001, 0.001)
+        y = y0 + 0.02 * rng.normal(size=y0.size)
+        y_dot = np.r_[np.zeros(3), 0.2 * rng.normal(size=y0.size - 3)]
+        out = ctl.compute(y, y_dot, 0.001, 0.001)
         assert out.saturated == 0
-        st = robot.state(y)
-        m, d = np.array(config.admittance_mass), np.array(config.admittance_damping)
-        c, s = math.cos(y[2]), math.sin(y[2])
-        vx, vy, wz = out.base_twist
-        v_world = np.array([c * vx - s * vy, s * vx + c * vy, wz])
-        r_ddot = v_world * d / (1.0 - np.exp(-0.001 * d / m)) / m  # (5.15) from the exact admittance step
+        assert max(abs(v) for v in out.base_twist) == 0.0  # the base stands
+        st = robot.state(y, y_dot)
         tau_q = np.array([out.torques[j] for j in ctl.motor_joints])
-        M = st.M
-        q_ddot = np.linalg.solve(M[3:, 3:], tau_q - st.g[3:] - M[3:, :3] @ r_ddot)  # y_dot = 0: no C
-        accelerations.append(st.frame_jacobian(robot.frame_id("right_tcp")) @ np.r_[r_ddot, q_ddot])
-    a_alone, a_with = accelerations
-    print(f"tool acceleration alone {np.round(a_alone, 3)}, with the posture below {np.round(a_with, 3)}")
-    assert np.linalg.norm(a_alone) > 0.1  # the tool task does act
-    assert np.max(np.abs(a_with - a_alone)) < 1e-8 * max(1.0, np.max(np.abs(a_alone)))
+        q_ddot = np.linalg.solve(st.M[3:, 3:], tau_q - st.g[3:] - (st.C @ y_dot)[3:])  # r_ddot = 0
+        accelerations.append(st.frame_jacobian(robot.frame_id("right_tcp")) @ np.r_[np.zeros(3), q_ddot])
+    a_without, a_with = accelerations
+    print(f"{lower}: tool acceleration without {np.round(a_without, 3)}, with {np.round(a_with, 3)}")
+    assert np.linalg.norm(a_without) > 0.1  # the tool task does act
+    # exact but for the standing base's finite inertia (10^6 M_adm)
+    assert np.max(np.abs(a_with - a_without)) < 1e-5 * max(1.0, np.max(np.abs(a_without)))

@@ -62,7 +62,7 @@ PARAMETERS: dict[str, tuple[object, str]] = {
     "admittance_mass": ([150.0, 150.0, 30.0], "M_adm diagonal (5.1) [kg, kg, kg m^2]"),
     "admittance_damping": ([600.0, 600.0, 120.0], "D_adm diagonal (5.1) [kg/s, kg/s, kg m^2/s]"),
     "coupling_compensation": (True, "add M_qr r_ddot + C_qr r_dot (5.14)"),
-    "joint_damping": (2.0, "upper-body joint damping [N m s/rad]"),
+    "joint_damping": (2.0, "upper-body joint damping [N m s/rad], on the hierarchy's lowest level"),
     "torque_limit_joints": ([""], "joints with their own torque limit (pairs with torque_limit_values)"),
     "torque_limit_values": ([0.0], "torque limits of torque_limit_joints [N m]"),
     "default_torque_limit": (100.0, "torque limit of the other joints [N m]"),

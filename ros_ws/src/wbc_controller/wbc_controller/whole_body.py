@@ -3,8 +3,9 @@
 Composition:
 - the task hierarchy (Ch. 3 tasks in Ch. 4 null-space levels, :mod:`.hierarchy`) gives the
   whole-body torque tau_h (n,) in y = (r, q), with the closed-loop inertia (5.16)
-  M_bar = diag(M_adm, M_qq) (Sec. 5.3; ``RobotState`` ``base_inertia``) in every reflected inertia
-  and projector;
+  M_bar = diag(M_adm, M_qq) (Sec. 5.3; ``RobotState`` ``base_inertia``) in every reflected inertia;
+  the projectors see the base standing (see ``STANDING_BASE``), and the joint damping is part of
+  the lowest level (Fig. 6.3), projected like it;
 - its base part drives the admittance (5.1) whose velocity is the base command; the upper-body
   torque adds gravity, the coupling compensation (5.14) with r_ddot from (5.15) and joint damping
   (:class:`.compliance.AdmittanceImpedanceController`);
@@ -78,7 +79,9 @@ class ControllerConfig:
         admittance_mass: M_adm diagonal (x [kg], y [kg], yaw [kg m^2]) (5.1).
         admittance_damping: D_adm diagonal ([kg/s], [kg/s], [kg m^2/s]) (5.1).
         coupling_compensation: add M_qr r_ddot + C_qr r_dot (5.14).
-        joint_damping: upper-body joint damping D_qq [N m s/rad] (5.11).
+        joint_damping: upper-body joint damping D_qq [N m s/rad] (5.11); with ``projector_stack`` on
+            the lowest level of the hierarchy (Fig. 6.3), so that it cannot pull a tool off its
+            force (a single-level hierarchy gets it unprojected, as in (5.11)).
         torque_limit: per-joint torque saturation [N m] by joint name; missing joints use default_torque_limit.
         default_torque_limit: [N m].
         max_base_speed: (linear [m/s], angular [rad/s]) limits of the base command.
@@ -204,6 +207,18 @@ class _Active:
         self.n_tasks = len({t.name for lvl in self.levels for t, _ in lvl})
 
 
+#: How the null-space projectors see the velocity-controlled base: standing, i.e. with 10^6 times its
+#: admittance inertia. A change of the base force only changes the base's *velocity* (the admittance
+#: (5.1) settles within M_adm / D_adm, and the dead band swallows small forces), while an upper-body
+#: torque acts on the tool for as long as it lasts. Projected with M_bar's M_adm, the base part of a
+#: lower level's torque -- the part that would have held the tool still by accelerating the base --
+#: never does so in steady state, and the upper-body part then pushes on the tool: on the window
+#: 2.5 N along the blade and 1.2 N m about it in static contact. With the base standing, the
+#: projectors are those of the upper body on a fixed base, and in static contact lower levels add
+#: nothing to the tool's force (measured: < 0.1 N).
+STANDING_BASE = 1e6
+
+
 class WholeBodyController:
     """Fig. 6.3 controller over a :class:`RobotModel`; see the module docstring."""
 
@@ -218,6 +233,11 @@ class WholeBodyController:
             compensate=config.coupling_compensation,
         )
         self.D_qq = np.eye(len(self.motor_joints)) * config.joint_damping
+        # (5.11) in the admittance law only for the multi-level formulation; the projector stack
+        # puts the joint damping on its lowest level
+        self._D_qq_law = self.D_qq if config.formulation == "multi_level" else 0.0 * self.D_qq
+        m = STANDING_BASE * np.array(config.admittance_mass)
+        self._base_block = (np.diag(m), np.diag(np.sqrt(m)), np.diag(1.0 / m))  # M, L, M^-1 of the standing base
         # gravity is added with the admittance's upper-body law, so the hierarchy gives none
         self._multi_level = MultiLevelComplianceController(coriolis_compensation=True, gravity_compensation=False)
         self._J_prev: dict[tuple[int, int], np.ndarray] = {}
@@ -375,7 +395,15 @@ class WholeBodyController:
             return (*self._combine_multi_level(active, state, evals, dt), evals)
         last = len(evals) - 1
         levels = [self._level(level, active.spec.levels[i].name, i == last) for i, level in enumerate(evals)]
-        result = active.hierarchy.evaluate(levels, state.M, M_factor=(state.M_cholesky, state.M_inv), ratios=storages)
+        if self.config.joint_damping > 0.0:  # Fig. 6.3: the joint damping on the lowest level
+            lowest = levels[last]
+            tau = lowest.tau.copy()
+            tau[N_BASE:] -= self.config.joint_damping * state.y_dot[N_BASE:]
+            levels[last] = HierarchyLevel.trusted(lowest.J, tau, lowest.activation, lowest.name)
+        # the projectors see the base standing (STANDING_BASE); the tasks' damping sees M_bar
+        M, L, M_inv = state.M.copy(), state.M_cholesky.copy(), state.M_inv.copy()
+        M[:N_BASE, :N_BASE], L[:N_BASE, :N_BASE], M_inv[:N_BASE, :N_BASE] = self._base_block
+        result = active.hierarchy.evaluate(levels, M, M_factor=(L, M_inv), ratios=storages)
         out = []
         for lvl, V in zip(levels, potentials):
             T = 0.0 if storages else None
@@ -442,7 +470,7 @@ class WholeBodyController:
                 tau_h = (1.0 - progress) * old + progress * tau_h
         V_total = float(sum(V for _, V, _ in level_storages))
         tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
-        out = self.admittance.update(state.M_physical, state.C_physical, state.g, y_dot, tau_h, V_total, self.D_qq, dt)
+        out = self.admittance.update(state.M_physical, state.C_physical, state.g, y_dot, tau_h, V_total, self._D_qq_law, dt)
         saturated = int(np.count_nonzero(np.abs(out.tau_q) > self.tau_max))
         tau_l = np.minimum(np.maximum(out.tau_q, self._neg_tau_max), self.tau_max).tolist()  # = np.clip
         v_base = out.base_velocity_command.tolist()

@@ -104,10 +104,10 @@ class RobotState:
     admittance (5.1) and the upper body gets the coupling compensation (5.14). The closed loop is
     then (5.16) with M_bar = diag(M_adm, M_qq) -- no coupling, the admittance's constant inertia for
     the base -- and C_bar = diag(0, C_qq(q, q_dot)), its Christoffel matrix (M_qq depends on q only).
-    Sec. 5.2 and Ch. 4 are applied to that system (Sec. 5.3), so the reflected inertias and the
-    dynamically consistent projectors of every task use M_bar, not the physical M: with the
-    physical M, lower-level torques reach the tool through the coupling M_qr the compensation
-    removed (measured: the window wiper's pressing force swung 0..20 N between strokes).
+    Sec. 5.2 and Ch. 4 are applied to that system (Sec. 5.3), so the reflected inertias of the
+    tasks (their damping design) use M_bar, not the physical M with its coupling M_qr that the
+    compensation removed. (The whole-body controller's projectors take M_bar with the base
+    standing; see ``whole_body.STANDING_BASE``.)
     """
 
     def __init__(
