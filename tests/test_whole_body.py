@@ -322,5 +322,5 @@ def test_lower_levels_and_the_joint_damping_do_not_reach_the_tool_while_the_base
     a_without, a_with = accelerations
     print(f"{lower}: tool acceleration without {np.round(a_without, 3)}, with {np.round(a_with, 3)}")
     assert np.linalg.norm(a_without) > 0.1  # the tool task does act
-    # exact but for the standing base's finite inertia (10^6 M_adm)
-    assert np.max(np.abs(a_with - a_without)) < 1e-5 * max(1.0, np.max(np.abs(a_without)))
+    # exact but for the standing base's finite inertia (100 M_adm): 1.5e-5 and 2.3e-5 relative measured
+    assert np.max(np.abs(a_with - a_without)) < 1e-4 * max(1.0, np.max(np.abs(a_without)))

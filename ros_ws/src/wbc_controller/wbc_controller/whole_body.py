@@ -207,16 +207,17 @@ class _Active:
         self.n_tasks = len({t.name for lvl in self.levels for t, _ in lvl})
 
 
-#: How the null-space projectors see the velocity-controlled base: standing, i.e. with 10^6 times its
+#: How the null-space projectors see the velocity-controlled base: standing, i.e. with 100 times its
 #: admittance inertia. A change of the base force only changes the base's *velocity* (the admittance
 #: (5.1) settles within M_adm / D_adm, and the dead band swallows small forces), while an upper-body
 #: torque acts on the tool for as long as it lasts. Projected with M_bar's M_adm, the base part of a
 #: lower level's torque -- the part that would have held the tool still by accelerating the base --
 #: never does so in steady state, and the upper-body part then pushes on the tool: on the window
 #: 2.5 N along the blade and 1.2 N m about it in static contact. With the base standing, the
-#: projectors are those of the upper body on a fixed base, and in static contact lower levels add
-#: nothing to the tool's force (measured: < 0.1 N).
-STANDING_BASE = 1e6
+#: projectors are those of the upper body on a fixed base to 1 %, and in static contact lower levels
+#: add nothing to the tool's force (measured: < 0.1 N). Not more than 100: rows on the base alone
+#: (platform collision) would then look singular next to the arm's rows in the same level (4.59).
+STANDING_BASE = 100.0
 
 
 class WholeBodyController:
