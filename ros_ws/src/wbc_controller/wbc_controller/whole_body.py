@@ -7,8 +7,8 @@ Composition:
   the projectors see the base standing (see ``STANDING_BASE``), and the joint damping is part of
   the lowest level (Fig. 6.3), projected like it;
 - its base part drives the admittance (5.1) whose velocity is the base command; the upper-body
-  torque adds gravity, the coupling compensation (5.14) with r_ddot from (5.15) and joint damping
-  (:class:`.compliance.AdmittanceImpedanceController`);
+  torque adds gravity, the coupling compensation (5.14) with r_ddot from (5.15) and, with
+  ``multi_level``, the joint damping (:class:`.compliance.AdmittanceImpedanceController`);
 - safety: per-joint torque saturation, base speed and acceleration limits, non-finite results are
   never returned (:class:`NonFiniteOutput`), a hold command (gravity + damping, base at rest);
 - a hierarchy switch blends the old and the new hierarchy's torque with the cubic (4.68) over
@@ -233,10 +233,10 @@ class WholeBodyController:
             AdmittanceParams(mass=config.admittance_mass, damping=config.admittance_damping),
             compensate=config.coupling_compensation,
         )
-        self.D_qq = np.eye(len(self.motor_joints)) * config.joint_damping
-        # (5.11) in the admittance law only for the multi-level formulation; the projector stack
-        # puts the joint damping on its lowest level
-        self._D_qq_law = self.D_qq if config.formulation == "multi_level" else 0.0 * self.D_qq
+        # D_qq of (5.11) in the admittance law only for the multi-level formulation; the projector
+        # stack puts the joint damping on its lowest level
+        d_law = config.joint_damping if config.formulation == "multi_level" else 0.0
+        self._D_qq_law = np.eye(len(self.motor_joints)) * d_law
         m = STANDING_BASE * np.array(config.admittance_mass)
         self._base_block = (np.diag(m), np.diag(np.sqrt(m)), np.diag(1.0 / m))  # M, L, M^-1 of the standing base
         # gravity is added with the admittance's upper-body law, so the hierarchy gives none
