@@ -112,3 +112,114 @@ def test_the_mug_held_in_the_left_hand_at_home_stands_upright(sim):
     sim.attach_tool("mug", "left")
     x_into_cup = sim.tool_pose("left").matrix()[:3, 0]
     np.testing.assert_allclose(x_into_cup, [0.0, 0.0, -1.0], atol=1e-6)
+
+
+def _slide(sim: Simulator, tool: str, surface: str, quat, tcp_start, normal, direction, speed: float,
+           seconds: float, tangential: float | None = None, press: float = 10.0, mass: float = 3.0):
+    """Press the free ``tool`` with ``press`` [N] onto ``surface`` (world ``normal`` into it) and drive it along
+    ``direction`` at ``speed`` [m/s] (a velocity servo), or push it along ``direction`` with the constant
+    force ``tangential`` [N]; orientation held by a spatial PD.  The tool body weighs ``mass`` [kg]
+    and 0.5 kg m^2 about every axis (about the reflected inertia of the arm at the tool: a hand-held
+    tool is this heavy to the contact).
+    Returns (normal force [N], friction force along ``direction`` [N], tool-frame velocity along it [m/s])
+    for every step after the first 0.2 s of motion (the speed ramp)."""
+    import mujoco
+
+    m, d = sim.model, sim.data
+    body = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_BODY, tool)
+    site = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SITE, f"{tool}_tcp")
+    geoms = {g for g in range(m.ngeom) if m.geom_bodyid[g] == body}
+    surf = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, surface)
+    m.body_mass[body] = mass
+    m.body_inertia[body] = 0.5  # [kg m^2] about every axis
+    # (no mj_setConst: the contact solver keeps the constants the scene compiled for the tool alone, as for a
+    # tool welded to the hand)
+    normal, direction = np.asarray(normal, float), np.asarray(direction, float)
+    lateral = np.cross(normal, direction)
+    q_ref = np.asarray(quat, float)
+    R_ref = np.zeros(9)
+    mujoco.mju_quat2Mat(R_ref, q_ref)
+    R_ref = R_ref.reshape(3, 3)
+    adr = m.jnt_qposadr[m.body_jntadr[body]]
+    d.qpos[adr:adr + 3] = np.asarray(tcp_start, float) - 0.002 * normal - R_ref @ m.site_pos[site]
+    d.qpos[adr + 3:adr + 7] = q_ref
+    d.qvel[m.jnt_dofadr[m.body_jntadr[body]]:][:6] = 0.0
+    mujoco.mj_forward(m, d)
+    p0 = d.site_xpos[site].copy()
+    out, vel6, f6 = [], np.zeros(6), np.zeros(6)
+    settle = 300
+    n_steps = settle + int(seconds / m.opt.timestep)
+    for k in range(n_steps):
+        p = d.site_xpos[site]
+        mujoco.mj_objectVelocity(m, d, mujoco.mjtObj.mjOBJ_SITE, site, vel6, 0)  # (w, v) world
+        w, v = vel6[:3], vel6[3:]
+        moving = k >= settle
+        if tangential is not None:
+            f_dir = tangential if moving else 0.0
+        else:
+            ramp = min(max((k - settle) / 200.0, 0.0), 1.0)  # the speed rises smoothly over 0.2 s
+            f_dir = 1000.0 * (speed * ramp * ramp * (3.0 - 2.0 * ramp) - v @ direction)
+        f_lat = 2000.0 * (p0 - p) @ lateral - 100.0 * (v @ lateral)
+        F = press * normal + f_dir * direction + f_lat * lateral + np.array([0.0, 0.0, mass * 9.81])
+        R = d.xmat[body].reshape(3, 3)
+        e_rot = 0.5 * sum(np.cross(R[:, i], R_ref[:, i]) for i in range(3))  # small-angle rotation error
+        torque = 300.0 * e_rot - 20.0 * w  # F acts at the centre of mass, on the tool frame's normal line
+        sim.apply_external_wrench(tool, F, torque)
+        sim.set_joint_torques(sim.safe_torques())
+        sim.step()
+        if k >= settle + 200:
+            # the simulator steps as mj_step2 + mj_step1: the contacts are already the next step's, the
+            # constraint forces not yet; mj_forward computes those of the contacts (what mj_step2 will use)
+            mujoco.mj_forward(m, d)
+            fn, ft = 0.0, np.zeros(3)
+            for i in range(d.ncon):
+                c = d.contact[i]
+                if {int(c.geom[0]), int(c.geom[1])} & geoms:
+                    assert surf in (c.geom[0], c.geom[1]), "the tool touches something other than the surface"
+                    mujoco.mj_contactForce(m, d, i, f6)
+                    sign = 1.0 if c.geom[0] == surf else -1.0  # force of geom 0 on geom 1
+                    f_world = sign * c.frame.reshape(3, 3).T @ f6[:3]
+                    fn += -f_world @ normal
+                    ft += f_world
+            out.append((fn, ft @ direction, v @ direction))
+    sim.clear_external_wrenches()
+    return np.array(out).T
+
+
+WIPER_ON_PANE = dict(tool="wiper", surface="window_pane", quat=(0.7071068, 0, 0.7071068, 0),
+                     tcp_start=(1.29, -0.3, 1.35), normal=(1, 0, 0))
+BROOM_ON_FLOOR = dict(tool="broom", surface="floor", quat=(0, 1, 0, 0), tcp_start=(0.85, 0.3, 0.0),
+                      normal=(0, 0, -1))
+
+
+@pytest.mark.parametrize("direction", [(0, 1, 0), (0, 0, -1)], ids=["along_the_blade", "across_the_blade"])
+def test_the_wiper_pressed_with_10_N_slides_on_the_pane_without_losing_contact(sim, direction):
+    """MuJoCo's convex contact model lets a sliding contact push the bodies apart (the friction rows' reference
+    velocity adds normal force). With pyramidal cones and the scene's default contact the wiper, pressed with
+    10 N and sliding at 0.2 m/s here, felt no force in 45 % (along the blade) and 40 % (across) of the steps
+    and up to 22 N in between (2026-12-18), and the window's pressing force chattered between 0 and 20 N.
+    The scene's wiper-pane pair (elliptic cones, impratio 10, a soft friction reference; a wet pane, mu = 0.3)
+    keeps the sliding contact closed: the normal force is the applied 10 N within 10 % at every step, and
+    Coulomb friction mu F_n = 3 N opposes the motion."""
+    fn, ft, v = _slide(sim, **WIPER_ON_PANE, direction=direction, speed=0.2, seconds=1.0)
+    print(f"wiper along {direction}: normal force {fn.min():.2f}..{fn.max():.2f} N, friction "
+          f"{ft.min():.2f}..{ft.max():.2f} N, speed {v.mean():.3f} m/s")
+    assert np.all((fn > 9.0) & (fn < 11.0))  # within 10 % of the 10 N press at every step
+    assert abs(v.mean() - 0.2) < 0.01
+    np.testing.assert_allclose(ft, -3.0, atol=0.3)  # kinetic friction mu F_n
+
+
+@pytest.mark.parametrize("case", ["wiper", "broom"])
+def test_a_tool_pressed_with_10_N_sticks_under_a_small_tangential_push(sim, case):
+    """Pushed along the surface with half the friction bound mu F_n (wiper on the wet pane mu = 0.3, broom on the
+    floor mu = 0.8) the tool sticks up to a slow creep, as MuJoCo's soft contacts do. The soft friction
+    reference of the tool-surface pairs needs impratio 10 for this: measured 4.0 mm/s (wiper) and 1.8 mm/s
+    (broom); with impratio 1, 39 and 18 mm/s."""
+    geometry = WIPER_ON_PANE if case == "wiper" else BROOM_ON_FLOOR
+    direction, mu = ((0, 1, 0), 0.3) if case == "wiper" else ((1, 0, 0), 0.8)
+    push = 0.5 * mu * 10.0
+    fn, ft, v = _slide(sim, **geometry, direction=direction, speed=0.0, seconds=1.0, tangential=push)
+    print(f"{case}: {push:.1f} N push at 10 N press: creep {np.abs(v).max() * 1e3:.2f} mm/s, friction {ft.mean():.2f} N")
+    assert np.all(np.abs(v) < 0.005)
+    np.testing.assert_allclose(ft, -push, atol=0.1 * push)
+    np.testing.assert_allclose(fn, 10.0, atol=0.3)

@@ -7,6 +7,10 @@
 <mujoco model="justin_scene">
   <include file="justin.xml"/>
 
+  <!-- elliptic friction cones: with the pyramidal default a sliding tool was pushed off its surface (see the
+       tool-surface pairs below); impratio 10 makes friction stiffer than the normal direction (less creep when
+       sticking; elliptic cones only) -->
+  <option cone="elliptic" impratio="10"/>
   <statistic center="0.6 0 0.9" extent="2.5"/>
   <visual>
     <headlight diffuse="0.6 0.6 0.6" ambient="0.3 0.3 0.3" specular="0 0 0"/>
@@ -102,9 +106,10 @@
       <freejoint name="wiper_free"/>
       <site name="wiper_grasp" size="0.01"/>
       <geom name="wiper_handle" type="capsule" size="0.015 0.15" pos="0 0 0.10" mass="0.15" rgba="0.2 0.6 0.2 1"/>
-      <!-- rubber blade: a compliant contact (time constant 40 ms instead of the objects' 5 ms); a rigid blade
-           chattered on the pane while wiping (pressing force 0..46 N for a commanded 10 N) -->
-      <geom name="wiper_blade" type="box" size="0.015 0.15 0.01" pos="0 0 0.26" mass="0.08" rgba="0.1 0.1 0.1 1" solref="0.04 1"/>
+      <!-- rubber lip: a line contact (a capsule: a box face on the flat pane rocked between its corners) with a
+           compliant contact (time constant 40 ms instead of the objects' 5 ms; a rigid blade chattered on the
+           pane, 0..46 N for a commanded 10 N); its friction with the pane is the wiper-pane pair below -->
+      <geom name="wiper_blade" type="capsule" size="0.01" fromto="0 -0.15 0.26 0 0.15 0.26" mass="0.08" rgba="0.1 0.1 0.1 1" solref="0.04 1"/>
       <site name="wiper_tcp" pos="0 0 0.27" quat="0.7071068 0 -0.7071068 0" size="0.01"/>
     </body>
 
@@ -114,7 +119,7 @@
       <geom name="broom_stick" type="capsule" size="0.015 0.5" pos="0 0 0.45" mass="0.4" rgba="0.6 0.4 0.2 1"/>
       <!-- bristles: a soft contact (time constant 80 ms); with the objects' 5 ms the head chattered on the
            floor while sweeping (head on the floor in 64 % of the stroke samples, floor force p95 23 N for a
-           commanded 10 N; 83 % and 12.7 N with this) -->
+           commanded 10 N; 83 % and 12.7 N with this; 99.9 % and 11.4 N with the broom-floor pair below) -->
       <geom name="broom_head" type="box" size="0.03 0.18 0.025" pos="0 0 0.975" mass="0.3" rgba="0.3 0.2 0.1 1" solref="0.08 1"/>
       <site name="broom_tcp" pos="0 0 1.0" quat="0.7071068 0 -0.7071068 0" size="0.01"/>
     </body>
@@ -129,6 +134,17 @@
   </worldbody>
 
   <contact>
+    <!-- Tools that slide on a surface while pressed. MuJoCo's convex contact model lets a sliding contact push
+         the bodies apart: the friction rows' reference (-b v_t, b = 2 / (time constant * damping ratio)) asks
+         for more deceleration than mu F_n gives, and the solver raises the normal force to allow it. A wiper
+         pressed with 10 N and sliding at 0.2 m/s felt no force in 45 % of the steps and up to 22 N in between
+         (tests/test_sim_tools.py).
+         A soft friction reference (solreffriction, 0.5 s: b v_t < mu F_n / m while wiping; elliptic cones
+         only) keeps such contacts closed, and Coulomb friction still holds: mu = 0.3 for the rubber lip on
+         the wet pane (with the objects' dry 0.8 the blade stick-slipped in the vertical connectors, 4..13 N),
+         0.8 for the bristles on the floor. -->
+    <pair geom1="wiper_blade" geom2="window_pane" condim="3" friction="0.3 0.3 0.01 0.001 0.001" solref="0.04 1" solreffriction="0.5 1"/>
+    <pair geom1="broom_head" geom2="floor" condim="3" friction="0.8 0.8 0.01 0.001 0.001" solref="0.08 1" solreffriction="0.5 1"/>
     <exclude body1="left_hand" body2="sponge"/>
     <exclude body1="left_hand" body2="wiper"/>
     <exclude body1="left_hand" body2="broom"/>
