@@ -62,8 +62,8 @@ class Scenario:
 def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph):
     """Table 7.1 window: force limit +10 N along tool x, reference 15 cm behind the pane (Sec. 7.3).
 
-    NOT asserted (measured, printed): the issue's "contact force within 10 % of +10 N once in
-    contact" -- the measured force varies far more than that while wiping (see the report)."""
+    The issue's "contact force within 10 % of +10 N once in contact" is asserted for 95 % of the execute
+    samples, not all: at the turns from a stroke into the next connector the force rises to ~11.4 N."""
     sc = Scenario(launch, graph)
     result = sc.run(task_name="window")
     print(f"window: success={result.success} reason={result.reason!r} duration={result.duration:.1f} s")
@@ -80,19 +80,23 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
     print(f"in contact {in_contact.mean() * 100:.0f} % of the execute samples; force within 10 % of 10 N "
           f"{within.mean() * 100:.0f} %; median in contact {np.median(f[in_contact]):.2f} N; "
           f"percentiles 5/95 {np.percentile(f[in_contact], 5):.2f}/{np.percentile(f[in_contact], 95):.2f} N")
+    # measured 2026-12-18 with the scene's wiper-pane pair (wet pane, soft friction reference): in contact
+    # 100 %, within 10 % of 10 N 97 % (1 kHz recording: p5/p95 9.52/10.77 N); with the default contact the
+    # sliding blade was pushed off the glass: 92 % in contact, 58 % within, p95 15.6 N
     assert f.size > 50
-    assert in_contact.mean() > 0.6
-    assert 8.0 < np.median(f[in_contact]) < 14.0  # the commanded (saturated) force is +10 N
+    assert in_contact.mean() > 0.99
+    assert within.mean() > 0.95
+    assert 9.5 < np.median(f[in_contact]) < 10.5  # the commanded (saturated) force is +10 N
     tp = np.array([stamp_s(m.header.stamp) for m in sc.poses])
     p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in sc.poses])
     on = (tp > t0) & (tp < t1)
     pts = p[on]
     print(f"tool x during execute {pts[:, 0].min():.4f}..{pts[:, 0].max():.4f} m (pane at 1.29 m)")
-    # at the pane (front face 1.29 m): the tool frame is the blade's centre, and the blade turns about it
-    # (10 Nm/rad about the vertical, Table 7.1) until one end carries the force: up to ~15 deg of a 0.3 m
-    # blade puts the centre 4 cm off the glass while that end still wipes (measured 1.252..1.290 m; with the
-    # standing-base projectors the blade stays flatter: 1.284..1.2904 m, 2026-12-18)
-    assert np.all(np.abs(pts[:, 0] - 1.29) < 0.045)
+    # at the pane (front face 1.29 m): the tool frame is the blade's centre. With the default contact the
+    # blade turned about it (10 Nm/rad about the vertical, Table 7.1) until one end carried the force
+    # (1.252..1.290 m); with the scene's wiper-pane pair it lies flat: 1.2910..1.2920 m (2 mm of rubber
+    # compression), 2026-12-18
+    assert np.all(np.abs(pts[:, 0] - 1.29) < 0.01)
     # the wiped area: the blade (justin_sim's wiper_blade, 0.30 m along the tool y axis) swept over the pane
     from task_planner.geometry import quat_to_matrix
 
@@ -129,7 +133,7 @@ def test_blocked_approach_is_a_local_minimum_answered_by_a_retry_then_abort(laun
     duration = float(sc.decisions[2][2].split(": ")[1].split(" s")[0])
     print(f"approach {duration:.2f} s from {t_phase:.2f} s, local minimum at {t_detect:.2f} s "
           f"({t_detect - t_phase - duration:.2f} s after the reference stopped)")
-    assert 0.8 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 1.40 s (2026-12-18)
+    assert 0.8 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 0.92 s (1.40 s with the default contact)
 
 
 
@@ -157,7 +161,7 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
     """Table 7.1 broom in the right hand from config/sim_broom.yaml's sweeping pose: pressing limit -10 N along
     the tool z (the floor normal), reference 5 cm below the floor; three 20 cm strokes forward and back (Sec. 7.3).
 
-    NOT asserted: the head on the floor during the whole stroke phase (measured, printed)."""
+    The head stays on the floor during the stroke phase (98 % of the samples asserted, 100 % measured)."""
     from task_planner.geometry import quat_to_matrix
 
     sc = Scenario(launch, graph, tool="broom", sim_params=("--params-file", str(REPO_ROOT / "config" / "sim.yaml"),
@@ -179,12 +183,12 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
           f"floor force median {np.median(f_up[in_contact]):.1f} N, p95 {np.percentile(f_up[in_contact], 95):.1f} N; "
           f"head x {head[:, 0].min():.3f}..{head[:, 0].max():.3f} m, y {head[:, 1].min():.3f}..{head[:, 1].max():.3f} m, "
           f"z {head[:, 2].min():.3f}..{head[:, 2].max():.3f} m")
-    # measured 2026-12-18 (strokes at 0.1 m/s, head contact solref 0.08 s): in contact 83 % of the samples,
-    # floor force median 9.6 N / p95 12.7 N, head z 0.022..0.029 m (0.022 m = resting on its edge); with the
-    # objects' stiff contact 64 %, 11.1 / 23.4 N (it chattered); at 0.2 m/s it hopped up to 8 cm (42 %)
-    assert in_contact.mean() > 0.7
+    # measured 2026-12-18 (strokes at 0.1 m/s, the scene's broom-floor pair): in contact 100 % of the samples,
+    # floor force median 9.9 N / p95 11.3 N, head z 0.022..0.025 m (0.022 m = resting on its edge); with the
+    # default contact (solref 0.08 s) 83 %, 9.6 / 12.7 N; with the objects' stiff contact 64 %, 11.1 / 23.4 N
+    assert in_contact.mean() > 0.98
     assert head[:, 2].max() < 0.05
     assert head[:, 0].max() - head[:, 0].min() > 0.15  # strokes of 20 cm commanded
     assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 10 cm apart
     assert head[:, 2].min() < 0.03  # the head reaches the floor (the tool frame is its bottom face)
-    assert np.percentile(f_up[in_contact], 95) < 20.0  # pressing near the -10 N limit, not chattering
+    assert np.percentile(f_up[in_contact], 95) < 12.0  # pressing at the -10 N limit, not chattering
