@@ -9,6 +9,7 @@ wbc_controller:
     admittance_damping: [600.0, 600.0, 120.0]  # D_adm (5.1) [kg/s, kg/s, kg m^2/s]
     coupling_compensation: true                # (5.14)
     joint_damping: 2.0                         # [N m s/rad], on the lowest level (Fig. 6.3)
+    friction_compensation: true                # + D q_dot, D = the model file's joint damping
     torque_limit_joints: [torso_1, torso_2, torso_3,
                           left_arm_1, left_arm_2, left_arm_3, left_arm_4, left_arm_5, left_arm_6, left_arm_7,
                           right_arm_1, right_arm_2, right_arm_3, right_arm_4, right_arm_5, right_arm_6, right_arm_7]

@@ -324,3 +324,38 @@ def test_lower_levels_and_the_joint_damping_do_not_reach_the_tool_while_the_base
     assert np.linalg.norm(a_without) > 0.1  # the tool task does act
     # exact but for the standing base's finite inertia (100 M_adm): 1.5e-5 and 2.3e-5 relative measured
     assert np.max(np.abs(a_with - a_without)) < 1e-4 * max(1.0, np.max(np.abs(a_without)))
+
+
+def test_the_viscous_joint_friction_of_the_model_file_is_compensated():
+    """``friction_compensation`` adds D_f q_dot with D_f = S^T diag(d) S from the model file's joint damping:
+    for the Justin MJCF that is the simulator's own dof_damping (torso 2.0, arm joints 0.5 / 0.3 N m s/rad)."""
+    import mujoco
+
+    robot_yaml = ROOT / "config" / "robots" / "justin.yaml"
+    spec = load_hierarchy(DEFAULT)
+    plain = WholeBodyController(ControllerConfig(robot_yaml=robot_yaml), spec)
+    comp = WholeBodyController(ControllerConfig(robot_yaml=robot_yaml, friction_compensation=True), spec)
+    robot = comp.robot
+    mj = mujoco.MjModel.from_xml_path(str(robot.config.model_file))
+    d_sim = {mj.joint(j).name: float(mj.dof_damping[mj.jnt_dofadr[j]]) for j in range(mj.njnt)}
+    D = robot.viscous_friction
+    assert D.shape == (robot.nv, robot.nv) and np.allclose(D, D.T)
+    for i, name in enumerate(robot.joint_names):
+        if name in d_sim:
+            assert D[i, i] == pytest.approx(d_sim[name]), name
+    assert D[robot.joint_index("right_arm_1"), robot.joint_index("right_arm_1")] == 0.5
+    assert D[robot.joint_index("torso_2"), robot.joint_index("torso_2")] == 2.0
+
+    rng = np.random.default_rng(3)
+    y = robot.neutral()
+    y_dot = np.zeros(robot.nv)
+    y_dot[3:] = rng.uniform(-0.3, 0.3, robot.nv - 3)
+    for ctl in (plain, comp):
+        ctl.compute(y, np.zeros(robot.nv), 0.0, 1e-3)  # relax the springs at y
+    t_plain = np.array(list(plain.compute(y, y_dot, 1e-3, 1e-3).torques.values()))
+    t_comp = np.array(list(comp.compute(y, y_dot, 1e-3, 1e-3).torques.values()))
+    np.testing.assert_allclose(t_comp - t_plain, D[3:, 3:] @ y_dot[3:], atol=1e-9)
+    assert np.abs(t_comp - t_plain).max() > 0.1  # it is not nothing: up to 0.6 N m at 0.3 rad/s
+    np.testing.assert_allclose(np.array(list(comp.compute(y, np.zeros(robot.nv), 2e-3, 1e-3).torques.values())),
+                               np.array(list(plain.compute(y, np.zeros(robot.nv), 2e-3, 1e-3).torques.values())),
+                               atol=1e-9)

@@ -8,7 +8,8 @@ Composition:
   the lowest level (Fig. 6.3), projected like it;
 - its base part drives the admittance (5.1) whose velocity is the base command; the upper-body
   torque adds gravity, the coupling compensation (5.14) with r_ddot from (5.15) and, with
-  ``multi_level``, the joint damping (:class:`.compliance.AdmittanceImpedanceController`);
+  ``multi_level``, the joint damping (:class:`.compliance.AdmittanceImpedanceController`), and the
+  model's viscous joint friction (``friction_compensation``);
 - safety: per-joint torque saturation, base speed and acceleration limits, non-finite results are
   never returned (:class:`NonFiniteOutput`), a hold command (gravity + damping, base at rest);
 - a hierarchy switch blends the old and the new hierarchy's torque with the cubic (4.68) over
@@ -82,6 +83,10 @@ class ControllerConfig:
         joint_damping: upper-body joint damping D_qq [N m s/rad] (5.11); with ``projector_stack`` on
             the lowest level of the hierarchy (Fig. 6.3), so that it cannot pull a tool off its
             force (a single-level hierarchy gets it unprojected, as in (5.11)).
+        friction_compensation: add the model's viscous joint friction D_f q_dot (``RobotModel.viscous_friction``)
+            to the upper-body torque, as gravity is: the hierarchy and the storage functions assume the
+            frictionless plant (2.6). (A torque-controlled joint cancels its friction in the inner torque
+            loop; this is the model-based feed-forward for one that does not, like the simulator's.)
         torque_limit: per-joint torque saturation [N m] by joint name; missing joints use default_torque_limit.
         default_torque_limit: [N m].
         max_base_speed: (linear [m/s], angular [rad/s]) limits of the base command.
@@ -105,6 +110,7 @@ class ControllerConfig:
     admittance_damping: tuple[float, float, float] = (600.0, 600.0, 120.0)
     coupling_compensation: bool = True
     joint_damping: float = 2.0
+    friction_compensation: bool = False
     torque_limit: dict[str, float] = field(default_factory=dict)
     default_torque_limit: float = 100.0
     max_base_speed: tuple[float, float] = (0.6, 0.8)
@@ -237,6 +243,8 @@ class WholeBodyController:
         # stack puts the joint damping on its lowest level
         d_law = config.joint_damping if config.formulation == "multi_level" else 0.0
         self._D_qq_law = np.eye(len(self.motor_joints)) * d_law
+        D_f = self.robot.viscous_friction[N_BASE:, N_BASE:]
+        self._D_friction = D_f if config.friction_compensation and np.any(D_f) else None
         m = STANDING_BASE * np.array(config.admittance_mass)
         self._base_block = (np.diag(m), np.diag(np.sqrt(m)), np.diag(1.0 / m))  # M, L, M^-1 of the standing base
         # gravity is added with the admittance's upper-body law, so the hierarchy gives none
@@ -472,8 +480,11 @@ class WholeBodyController:
         V_total = float(sum(V for _, V, _ in level_storages))
         tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
         out = self.admittance.update(state.M_physical, state.C_physical, state.g, y_dot, tau_h, V_total, self._D_qq_law, dt)
-        saturated = int(np.count_nonzero(np.abs(out.tau_q) > self.tau_max))
-        tau_l = np.minimum(np.maximum(out.tau_q, self._neg_tau_max), self.tau_max).tolist()  # = np.clip
+        tau_q = out.tau_q
+        if self._D_friction is not None:  # the joints' viscous friction, compensated like gravity
+            tau_q = tau_q + self._D_friction.dot(state.y_dot[N_BASE:])
+        saturated = int(np.count_nonzero(np.abs(tau_q) > self.tau_max))
+        tau_l = np.minimum(np.maximum(tau_q, self._neg_tau_max), self.tau_max).tolist()  # = np.clip
         v_base = out.base_velocity_command.tolist()
         legs = {}
         if self.platform is not None:  # Fig. 3.10: keep the ICR off the steering axes

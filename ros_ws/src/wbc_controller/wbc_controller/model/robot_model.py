@@ -63,6 +63,8 @@ class RobotModel:
         S: (n_pin, n) constant coupling/selection map, q_pin = S y + s0.
         s0: (n_pin,) offset.
         lower, upper: (n,) position limits of y (+-inf where unlimited).
+        viscous_friction: (n, n) S^T diag(d) S, the joints' viscous friction d [N m s/rad, N s/m] of the
+            model file (MJCF joint ``damping``, URDF ``<dynamics damping>``): tau_friction = -D y_dot.
         pin_names: names of the Pinocchio coordinates (n_pin,).
     """
 
@@ -110,6 +112,9 @@ class RobotModel:
         self._no_rows = np.zeros((0, self.nv))  # J_d of no collision pair
         self._no_rows.setflags(write=False)
         self._ST = np.ascontiguousarray(self.S.T)
+        # viscous joint friction of the model file (MJCF joint damping, URDF <dynamics damping>) in y
+        self.viscous_friction = self._ST.dot(np.diag(self.model.damping)).dot(self.S)
+        self.viscous_friction.setflags(write=False)
         self._inertias0 = [inertia.copy() for inertia in self.model.inertias]  # without payloads
         self._strict_lower = np.tril(np.ones((self.model.nv, self.model.nv)), -1)
         # support[j, i] = 1 if Pinocchio coordinate i moves joint j: getJointJacobian(j, WORLD)
