@@ -80,8 +80,9 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
     print(f"in contact {in_contact.mean() * 100:.0f} % of the execute samples; force within 10 % of 10 N "
           f"{within.mean() * 100:.0f} %; median in contact {np.median(f[in_contact]):.2f} N; "
           f"percentiles 5/95 {np.percentile(f[in_contact], 5):.2f}/{np.percentile(f[in_contact], 95):.2f} N")
-    # measured 2026-12-18 with the scene's wiper-pane pair (wet pane, soft friction reference): in contact
-    # 100 %, within 10 % of 10 N 97 % (1 kHz recording: p5/p95 9.52/10.77 N); with the default contact the
+    # measured 2026-12-18 with the scene's wiper-pane pair (wet pane, soft friction reference) and the joint
+    # friction compensated: in contact 100 %, within 10 % of 10 N 97 %, p5/p95 9.28/10.70 N, min/max
+    # 8.94/11.19 N (without the compensation 9.52/10.78 N, 9.44/11.50 N); with the default contact the
     # sliding blade was pushed off the glass: 92 % in contact, 58 % within, p95 15.6 N
     assert f.size > 50
     assert in_contact.mean() > 0.99
@@ -133,7 +134,9 @@ def test_blocked_approach_is_a_local_minimum_answered_by_a_retry_then_abort(laun
     duration = float(sc.decisions[2][2].split(": ")[1].split(" s")[0])
     print(f"approach {duration:.2f} s from {t_phase:.2f} s, local minimum at {t_detect:.2f} s "
           f"({t_detect - t_phase - duration:.2f} s after the reference stopped)")
-    assert 0.8 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 0.92 s (1.40 s with the default contact)
+    # >= stall_time by construction (the supervisor counts the stall from the reference's end); the phase's
+    # decision stamp may lag its start by a storage sample: 0.05 s of slack
+    assert 0.75 <= t_detect - (t_phase + duration) < 1.2 + 0.8  # measured 0.81-0.92 s (1.40 s, default contact)
 
 
 
@@ -184,7 +187,7 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
           f"head x {head[:, 0].min():.3f}..{head[:, 0].max():.3f} m, y {head[:, 1].min():.3f}..{head[:, 1].max():.3f} m, "
           f"z {head[:, 2].min():.3f}..{head[:, 2].max():.3f} m")
     # measured 2026-12-18 (strokes at 0.1 m/s, the scene's broom-floor pair): in contact 100 % of the samples,
-    # floor force median 9.9 N / p95 11.3 N, head z 0.022..0.025 m (0.022 m = resting on its edge); with the
+    # floor force median 9.8 N / p95 10.9 N, head z 0.021..0.025 m (0.022 m = resting on its edge); with the
     # default contact (solref 0.08 s) 83 %, 9.6 / 12.7 N; with the objects' stiff contact 64 %, 11.1 / 23.4 N
     assert in_contact.mean() > 0.98
     assert head[:, 2].max() < 0.05
