@@ -12,7 +12,7 @@ from justin_sim import ARM_JOINT_NAMES, TORQUE_JOINT_NAMES, CommandError, SimCon
 
 pytestmark = pytest.mark.timeout(60)
 
-MUG_ON_TABLE = (0.3175963, -0.9625804, 0.7755)  # mug_grasp in scene.xml
+MUG_ON_TABLE = (0.3175963, -0.9625804, 0.8155)  # mug_grasp in scene.xml
 ABOVE = np.array([0.0, 0.0, 0.035])  # the hand reaches 3.5 cm above mug_grasp: in reach, clear of the table
 HAND_AXIS = np.array([0.0, -1.0, 0.0])  # the hand's z axis points away from the robot, over the table
 
@@ -111,7 +111,7 @@ def test_the_hand_grasps_the_mug_where_it_stands_and_carries_it(sim, side):
 
 def test_a_grasp_out_of_reach_is_rejected_naming_the_nearest_object(sim):
     dist = np.linalg.norm(sim.site_pose("mug_grasp").position - sim.site_pose("right_grasp").position)
-    assert dist == pytest.approx(0.698, abs=1e-3)  # at home the mug is the nearest object to the right hand
+    assert dist == pytest.approx(0.696, abs=1e-3)  # at home the mug is the nearest object to the right hand
     message = f"nothing to grasp within 0.050 m of the right hand: nearest is 'mug' at {dist:.3f} m"
     with pytest.raises(CommandError, match=re.escape(message)):
         sim.grasp("right")
@@ -173,7 +173,7 @@ def test_node_grasp_with_nothing_in_reach_fails_and_publishes_object_poses(launc
     print(f"/right_hand/grasp: {answer.success} {answer.message!r}")
     assert not answer.success
     found = re.fullmatch(r"nothing to grasp within 0\.050 m of the right hand: nearest is 'mug' at (\d\.\d{3}) m", answer.message)
-    assert found and float(found[1]) == pytest.approx(0.698, abs=0.01)
+    assert found and float(found[1]) == pytest.approx(0.696, abs=0.01)
     answer = _call(graph, release, "/left_hand/release")
     assert not answer.success and answer.message == "the left hand holds nothing"
     assert mugs[-1].header.frame_id == "world"

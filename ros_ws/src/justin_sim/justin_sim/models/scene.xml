@@ -62,13 +62,14 @@
     </body>
 
     <!-- the mug: a hollow cup (inner radius 4.5 cm, 11 cm high, 1 cm bottom) of 16 wall boxes, graspable like
-         the tools. Its body origin is its grasp frame (mug_grasp, on the side of the cup facing the hand); the cup
+         the tools. Its body origin is its grasp frame (mug_grasp, on the side of the cup facing the hand, 1.5 cm
+         below the rim: at mid-height the hand's wrist volume came down on the table before it got there); the cup
          sits in the frame "cup" (origin = cup centre, z up), turned so that the cup stands upright when the left
          hand grasps it in the home pose. mug_tcp = rim centre, x axis down into the cup (the surface to clean). -->
-    <body name="mug" pos="0.3175963 -0.9625804 0.7755" quat="0.7573868 -0.2177236 0.5805374 -0.2047875" childclass="object">
+    <body name="mug" pos="0.3175963 -0.9625804 0.8155" quat="0.7573868 -0.2177236 0.5805374 -0.2047875" childclass="object">
       <freejoint name="mug_free"/>
       <site name="mug_grasp" size="0.01"/>
-      <frame name="cup" pos="0.02496906 0.01793428 0.1293983" quat="0.7573868 0.2177236 -0.5805374 0.2047875">
+      <frame name="cup" pos="0.05657740 0.04063730 0.12015248" quat="0.7573868 0.2177236 -0.5805374 0.2047875">
         <geom name="mug_bottom" type="cylinder" size="0.053 0.005" pos="0 0 -0.05" mass="0.07" material="ceramic"/>
         <geom name="mug_wall_0" type="box" size="0.004 0.0105 0.055" pos="0.04900 0.00000 0" euler="0 0 0.000000" mass="0.014" material="ceramic"/>
         <geom name="mug_wall_1" type="box" size="0.004 0.0105 0.055" pos="0.04527 0.01875 0" euler="0 0 0.392699" mass="0.014" material="ceramic"/>
@@ -94,7 +95,8 @@
 
     <!-- tools. Each tool body's origin IS its grasp frame ({tool}_grasp); the hand's {side}_grasp site is
          welded onto it. {tool}_tcp is the tool frame of Table 7.1, x axis = pressing direction. -->
-    <body name="sponge" pos="0.20 -0.95 0.765" quat="0.7071068 0 0.7071068 0" childclass="object">
+    <!-- the sponge lies off the mug's grasp side (against it, it held the reaching wrist up) -->
+    <body name="sponge" pos="0.00 -1.25 0.765" quat="0.7071068 0 0.7071068 0" childclass="object">
       <freejoint name="sponge_free"/>
       <site name="sponge_grasp" size="0.01"/>
       <geom name="sponge_holder" type="capsule" size="0.015 0.04" pos="0 0 0.04" mass="0.05" rgba="0.2 0.2 0.8 1"/>
