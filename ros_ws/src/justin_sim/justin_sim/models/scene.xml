@@ -137,7 +137,7 @@
 
   <contact>
     <!-- Tools that slide on a surface while pressed. MuJoCo's convex contact model lets a sliding contact push
-         the bodies apart: the friction rows' reference (-b v_t, b = 2 / (time constant * damping ratio)) asks
+         the bodies apart: the friction rows' reference (-b v_t, b = 2 / (d_max * time constant)) asks
          for more deceleration than mu F_n gives, and the solver raises the normal force to allow it. A wiper
          pressed with 10 N and sliding at 0.2 m/s felt no force in 45 % of the steps and up to 22 N in between
          (tests/test_sim_tools.py).
