@@ -63,7 +63,7 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
     """Table 7.1 window: force limit +10 N along tool x, reference 15 cm behind the pane (Sec. 7.3).
 
     The issue's "contact force within 10 % of +10 N once in contact" is asserted for 95 % of the execute
-    samples, not all: at the turns from a stroke into the next connector the force rises to ~11.4 N."""
+    samples, not all: at the turns from a stroke into the next connector the force reaches 11.2-11.5 N."""
     sc = Scenario(launch, graph)
     result = sc.run(task_name="window")
     print(f"window: success={result.success} reason={result.reason!r} duration={result.duration:.1f} s")
