@@ -76,7 +76,13 @@ def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.nda
         if isinstance(t, CartesianImpedance):
             t.set_target(pin.SE3(st.frame_pose(t.frame_id)) * pin.SE3(pin.exp3(np.array([0.1, 0, 0])), np.array([0.02, 0.01, 0.0])))
     sap = PlatformSingularityAvoidance.from_robot(robot, d0=0.2, f_max=2.0)
-    times: dict[str, list[float]] = {k: [] for k in ["state", *tasks, "platform_singularity", "whole_set"]}
+    inf = math.inf
+    ff = CartesianImpedance(  # the right task on a moving target with the tracking feed-forward (Sec. 2.2.1)
+        robot, "right_tcp", (100, 500, 1000), (500, 10, 10), 0.7, force_limits=[[-inf, 10], [-inf, inf], [-inf, inf]],
+        feedforward=True)
+    ff.set_target(tasks["cartesian_right"].target, [0.0, 0.2, 0.0, 0.0, 0.0, 0.1], [0.0, 0.4, 0.0, 0.0, 0.0, 0.0])
+    extra = "cartesian_right + feedforward (not in the set)"
+    times: dict[str, list[float]] = {k: [] for k in ["state", *tasks, "platform_singularity", "whole_set", extra]}
     dims: dict[str, int] = {}
     pairs: list[tuple[int, int]] = []  # per cycle: pairs inside d0, pairs the narrow phase evaluated
     phase = rng.uniform(0, 2 * np.pi, robot.nv)
@@ -101,6 +107,9 @@ def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.nda
         sap.compute(0.2, 0.1, 0.5)
         rec["platform_singularity"] = time.perf_counter() - a
         rec["whole_set"] = time.perf_counter() - t0
+        a = time.perf_counter()
+        ff.evaluate(st)
+        rec[extra] = time.perf_counter() - a
         for name, ev in zip(tasks, evs):  # bookkeeping outside the timed cycle
             dims[name] = ev.dim
         if c >= 50:
@@ -125,10 +134,10 @@ def main() -> None:
     for label, close in (("neutral pose", False), ("hands close together", True)):
         t, dims = run(robot, configuration(robot, close), args.cycles)
         print(f"\n{label}")
-        print(f"{'component':<24}{'rows':>6}{'min [us]':>10}{'median [us]':>14}{'p90 [us]':>12}{'p99 [us]':>12}")
+        print(f"{'component':<48}{'rows':>6}{'min [us]':>10}{'median [us]':>14}{'p90 [us]':>12}{'p99 [us]':>12}")
         for k, v in t.items():
             rows = str(dims.get(k, "")) if k in dims else ""
-            print(f"{k:<24}{rows:>6}{np.min(v):>10.1f}{np.median(v):>14.1f}{np.percentile(v, 90):>12.1f}{np.percentile(v, 99):>12.1f}")
+            print(f"{k:<48}{rows:>6}{np.min(v):>10.1f}{np.median(v):>14.1f}{np.percentile(v, 90):>12.1f}{np.percentile(v, 99):>12.1f}")
         inside, checked = dims["_pairs"]
         print(f"self-collision: {inside:.1f} pairs inside d0, {checked:.1f} narrow-phase distance calls per cycle (mean)")
         whole = np.median(t["whole_set"])

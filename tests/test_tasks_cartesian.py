@@ -177,3 +177,82 @@ def test_a_tool_keeping_pace_with_its_target_feels_no_damping(robot):
     assert np.allclose(task.evaluate(st).F, fixed.F, atol=1e-14)
     with pytest.raises(ValueError, match="target velocity must be 6 finite values"):
         task.set_target(pose, [0.0, np.nan, 0.0, 0.0, 0.0, 0.0])
+
+
+def _tool_twist_world(robot, task, y, y_dot):
+    """World-frame (v, w) of the task's tool frame at (y, y_dot): R (J_local y_dot)."""
+    st = robot.state(y, y_dot)
+    Jl = st.frame_jacobian(task.frame_id, pin.LOCAL)
+    if task.tcp is not None:
+        Jl = task.tcp.inverse().action @ Jl
+    nu, R = Jl @ y_dot, task.pose(st).rotation
+    return np.concatenate([R @ nu[:3], R @ nu[3:]])
+
+
+@pytest.mark.parametrize("tcp, base_inertia", [(None, None), ((0.3, -0.2, 0.5), (150.0, 150.0, 30.0))])
+def test_the_feedforward_gives_the_tool_its_target_acceleration(robot, tcp, base_inertia):
+    """Sec. 2.2.1's feed-forward J^T (Lambda nu_dot_des + mu nu_des): a tool on its target and moving
+    with it (y_dot = J^+ nu, no null-space motion) gets, under tau alone (gravity compensated apart),
+    exactly the target's world-frame linear and angular acceleration. The acceleration comes from
+    finite differences of the tool's twist along y(t) = y + t y_dot + t^2/2 y_ddot, with
+    y_ddot = M^-1 (tau - C y_dot) of the state the task acts on (M_bar, C_bar with ``base_inertia``);
+    without the feed-forward the tool does not follow."""
+    rng = np.random.default_rng(31)
+    T_tcp = None if tcp is None else pin.SE3(pin.exp3(np.array([0.4, -0.7, 0.2])), np.array(tcp))
+    on = CartesianImpedance(robot, "left_tcp", (300.0, 300.0, 300.0), (30.0, 30.0, 30.0), 0.7, tcp=T_tcp,
+                            feedforward=True)
+    off = CartesianImpedance(robot, "left_tcp", (300.0, 300.0, 300.0), (30.0, 30.0, 30.0), 0.7, tcp=T_tcp)
+    h, worst, worst_off = 1e-5, 0.0, 0.0
+    for _ in range(5):
+        y = robot.random_configuration(rng, margin=0.2)
+        st0 = robot.state(y, np.zeros(robot.nv), base_inertia=base_inertia)
+        Jl = st0.frame_jacobian(on.frame_id, pin.LOCAL)
+        if T_tcp is not None:
+            Jl = T_tcp.inverse().action @ Jl
+        Lam = np.linalg.inv(Jl @ st0.M_inv @ Jl.T)
+        y_dot = st0.M_inv @ Jl.T @ Lam @ rng.normal(scale=0.5, size=6)  # J^+ nu
+        st = robot.state(y, y_dot, data=robot.model.createData(), base_inertia=base_inertia)  # kept alive
+        acc = rng.normal(size=6)
+        for task in (on, off):
+            task.set_target(task.pose(st), _tool_twist_world(robot, task, y, y_dot), acc)
+        ev_on, ev_off = on.evaluate(st), off.evaluate(st)
+        assert np.max(np.abs(ev_on.F)) < 1e-9 and np.max(np.abs(ev_off.F)) < 1e-9  # no error, no error rate
+        for ev, task in ((ev_on, on), (ev_off, off)):
+            y_ddot = st.M_inv @ (ev.tau - st.C @ y_dot)
+            plus = _tool_twist_world(robot, task, y + h * y_dot + 0.5 * h * h * y_ddot, y_dot + h * y_ddot)
+            minus = _tool_twist_world(robot, task, y - h * y_dot + 0.5 * h * h * y_ddot, y_dot - h * y_ddot)
+            err = np.max(np.abs((plus - minus) / (2 * h) - acc))
+            if task is on:
+                worst = max(worst, err)
+            else:
+                worst_off = max(worst_off, err)
+    print(f"tool acceleration error with the feed-forward {worst:.2e}, without {worst_off:.2e}")
+    # the residual (3.3e-5 m/s^2 on 2026-12-18) is the damped inverse of reflected_inertia (1e-9 of the
+    # trace; 2.6e-7 with the plain inverse); without the feed-forward the error is 13-27 m/s^2
+    assert worst < 1e-4
+    assert worst_off > 0.1
+
+
+def test_the_feedforward_leaves_a_fixed_target_and_the_impedance_force_alone(robot):
+    """Regulation (a fixed target): the torque with the feed-forward is the torque without it, bit
+    for bit. A moving target: F (the impedance force within its limits) is the same, tau differs."""
+    rng = np.random.default_rng(41)
+    lim = np.array([[-INF, 10.0], [-5.0, 5.0], [-INF, INF]])
+    on = _task(robot, feedforward=True, force_limits=lim)
+    off = _task(robot, force_limits=lim)
+    target = on.target
+    for _ in range(5):
+        y, y_dot = robot.random_configuration(rng), rng.normal(size=robot.nv)
+        st = robot.state(y, y_dot)
+        for task in (on, off):
+            task.set_target(target)
+        a, b = on.evaluate(st), off.evaluate(st)
+        assert np.array_equal(a.tau, b.tau) and np.array_equal(a.F, b.F)
+        vel, acc = rng.normal(size=6), rng.normal(size=6)
+        for task in (on, off):
+            task.set_target(target, vel, acc)
+        a, b = on.evaluate(st), off.evaluate(st)
+        assert np.array_equal(a.F, b.F) and a.F[0] <= 10.0 and abs(a.F[1]) <= 5.0
+        assert np.linalg.norm(a.tau - b.tau) > 1e-3
+    with pytest.raises(ValueError, match="target acceleration must be 6 finite values"):
+        on.set_target(on.target, vel, [0.0, np.inf, 0.0, 0.0, 0.0, 0.0])

@@ -66,7 +66,7 @@ def test_trajectory_velocity_is_the_derivative_of_its_pose():
                                 _point(2.5, 0.1)])
     h, worst = 1e-6, 0.0
     for t in np.linspace(1.01, 2.49, 40):
-        pose, vel = traj.sample(t)
+        pose, vel, _ = traj.sample(t)
         assert np.allclose(pose.homogeneous, traj.pose(t).homogeneous, atol=0.0)
         a, b = traj.pose(t - h), traj.pose(t + h)
         v_fd = (b.translation - a.translation) / (2 * h)
@@ -74,7 +74,32 @@ def test_trajectory_velocity_is_the_derivative_of_its_pose():
         worst = max(worst, np.max(np.abs(np.concatenate([v_fd, w_fd]) - vel)))
     assert worst < 1e-6
     for t in (0.5, 1.0, 2.5, 3.0):
-        assert np.all(traj.sample(t)[1] == 0.0)
+        assert np.all(traj.sample(t)[1] == 0.0) and np.all(traj.sample(t)[2] == 0.0)
+
+
+def test_trajectory_acceleration_is_continuous_and_close_to_the_sampled_motion():
+    """A minimum-jerk move of 0.2 m in 1.67 s sent as the planner sends it (points every 50 ms,
+    velocities by central differences): the acceleration sample() reports has no jump at the
+    points and stays within 3 % of the peak of the true 5.77 L / T^2 profile; the cubic's own second
+    derivative would jump by 40 % of it. No angular acceleration (the slerp turns at a constant rate)."""
+    T, L = 1.6667, 0.2
+    t = np.linspace(0.0, T, int(np.ceil(T / 0.05)) + 1)
+    s = t / T
+    x = L * (10 * s**3 - 15 * s**4 + 6 * s**5)
+    v = np.gradient(x, t)
+    v[0] = v[-1] = 0.0
+    traj = CartesianTrajectory([TrajectoryPoint(float(tk), np.array([0.0, 0.0, xk]), np.array([0.0, 0.0, 0.0, 1.0]),
+                                                np.array([0.0, 0.0, vk])) for tk, xk, vk in zip(t, x, v)])
+    ts = np.linspace(1e-3, T - 1e-3, 2000)
+    acc = np.array([traj.sample(tk)[2] for tk in ts])
+    u = ts / T
+    true = L / T**2 * (60 * u - 180 * u**2 + 120 * u**3)
+    peak = float(np.max(np.abs(true)))
+    print(f"acceleration error {np.max(np.abs(acc[:, 2] - true)) / peak * 100:.1f} % of the peak {peak:.3f} m/s^2")
+    assert np.max(np.abs(acc[:, 2] - true)) < 0.03 * peak
+    assert np.all(acc[:, :2] == 0.0) and np.all(acc[:, 3:] == 0.0)
+    jumps = [np.max(np.abs(traj.sample(tk - 1e-9)[2] - traj.sample(tk + 1e-9)[2])) for tk in t[1:-1]]
+    assert max(jumps) < 1e-6
 
 
 def test_hierarchy_switch_has_no_torque_jump():
@@ -359,3 +384,62 @@ def test_the_viscous_joint_friction_of_the_model_file_is_compensated():
     np.testing.assert_allclose(np.array(list(comp.compute(y, np.zeros(robot.nv), 2e-3, 1e-3).torques.values())),
                                np.array(list(plain.compute(y, np.zeros(robot.nv), 2e-3, 1e-3).torques.values())),
                                atol=1e-9)
+
+
+def _min_jerk_points(t0: float, start: np.ndarray, delta: np.ndarray, T: float, quat: np.ndarray):
+    """A minimum-jerk move sent as the planner sends it: points every 50 ms, central-difference velocities."""
+    t = np.linspace(0.0, T, int(np.ceil(T / 0.05)) + 1)
+    s = t / T
+    p = start + np.outer(10 * s**3 - 15 * s**4 + 6 * s**5, delta)
+    v = np.gradient(p, t, axis=0)
+    v[0] = v[-1] = 0.0
+    return [TrajectoryPoint(t0 + float(tk), pk, quat, vk) for tk, pk, vk in zip(t, p, v)]
+
+
+@pytest.mark.timeout(240)
+def test_the_feedforward_shrinks_the_tracking_error_of_a_fast_move_in_the_simulator():
+    """Sec. 2.2.1 in closed loop: the right TCP moves 0.2 m sideways in 1 s (peak acceleration
+    1.15 m/s^2) on the default hierarchy. With the task's feedforward the TCP lags its reference by
+    a fraction of the plain impedance's lag (500 N/m has to pull the arm's inertia along)."""
+    import yaml
+    from justin_sim import SimConfig, Simulator
+
+    errors = {}
+    for ff in (0, 1):
+        data = yaml.safe_load(DEFAULT.read_text())
+        task_spec = next(t for t in data["levels"][0]["tasks"] if t["name"] == "right_tcp")
+        task_spec["parameters"] = {"feedforward": ff}
+        ctl = WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml"),
+                                  spec_from_mapping(data))
+        sim = Simulator(SimConfig(scene="empty"))
+        _closed_loop(ctl, sim, 300)
+        task = ctl.cartesian_tasks()["right_tcp"]
+        start, R = task.target.translation.copy(), task.target.rotation
+        q = pin.Quaternion(R)
+        t0 = sim.state(include_tools=False).time
+        traj = CartesianTrajectory(_min_jerk_points(t0, start, np.array([0.0, 0.2, 0.0]), 1.0,
+                                                    np.array([q.x, q.y, q.z, q.w])))
+        ctl.set_trajectory("right_tcp", traj)
+        worst = 0.0
+        for _ in range(1200):
+            _closed_loop(ctl, sim, 1)
+            t = sim.state(include_tools=False).time
+            worst = max(worst, float(np.linalg.norm(sim.site_pose("right_tcp").position - traj.pose(t).translation)))
+        errors[ff] = worst
+    print(f"largest TCP tracking error: plain impedance {errors[0] * 1e3:.1f} mm, with the feedforward "
+          f"{errors[1] * 1e3:.1f} mm")
+    assert errors[0] > 0.005  # the move is fast enough to need it
+    assert errors[1] < 0.4 * errors[0]
+
+
+def test_the_feedforward_parameter_is_validated():
+    task = {"name": "tcp", "type": "cartesian_impedance", "frame": "right_tcp", "parameters": {"feedforward": 0.5}}
+    with pytest.raises(HierarchySpecError, match=r"levels\[0\]\.tasks\[0\]\.parameters\.feedforward: 0.5 must be 0 "
+                                                 r"\(off\) or 1 \(on\)"):
+        spec_from_mapping({"name": "bad", "levels": [{"tasks": [task]}]})
+    spec = spec_from_mapping({"name": "ml", "levels": [{"tasks": [dict(task, parameters={"feedforward": 1})]},
+                                                       {"tasks": [{"name": "p", "type": "joint_impedance"}]}]})
+    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml", formulation="multi_level")
+    with pytest.raises(HierarchySpecError, match=r"levels\[0\]\.tasks\[0\]\.parameters\.feedforward: the "
+                                                 r"multi_level formulation has no tracking feed-forward"):
+        WholeBodyController(config, spec)

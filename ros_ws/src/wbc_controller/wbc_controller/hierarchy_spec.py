@@ -32,10 +32,11 @@ class HierarchySpecError(ValueError):
 TASK_TYPES: dict[str, dict] = {
     # tcp_*: a held tool's frame in ``frame`` (position [m], unit quaternion); stiffness and limits
     # are then along the tool axes, about the tool's origin (Table 7.1). payload_*: the held tool's mass
-    # [kg] and centre of mass in ``frame`` [m], added to the robot's dynamics (gravity compensation)
+    # [kg] and centre of mass in ``frame`` [m], added to the robot's dynamics (gravity compensation).
+    # feedforward: 1 adds the tracking feed-forward of a moving target (Sec. 2.2.1), 0 does not
     "cartesian_impedance": {"params": {"tcp_x": 0.0, "tcp_y": 0.0, "tcp_z": 0.0, "tcp_qx": 0.0, "tcp_qy": 0.0,
                                        "tcp_qz": 0.0, "tcp_qw": 1.0, "payload_mass": 0.0, "payload_com_x": 0.0,
-                                       "payload_com_y": 0.0, "payload_com_z": 0.0},
+                                       "payload_com_y": 0.0, "payload_com_z": 0.0, "feedforward": 0.0},
                             "frame": True, "stiffness": (0, 6), "limits": (0, 6)},
     "joint_impedance": {"params": {}, "frame": False, "stiffness": None, "limits": (0,)},
     "end_stops": {"params": {"margin": 0.1}, "frame": False, "stiffness": (0, 1), "limits": (0,)},
@@ -136,6 +137,8 @@ def _check_task(t: TaskSpecData, path: str) -> None:
                                      f"{sorted(rule['params'])}")
         if not isinstance(value, (int, float)) or isinstance(value, bool) or not math.isfinite(value):
             raise HierarchySpecError(f"{path}.parameters.{key}", f"{value!r} must be a finite number")
+    if t.parameters.get("feedforward", 0.0) not in (0.0, 1.0):
+        raise HierarchySpecError(f"{path}.parameters.feedforward", f"{t.parameters['feedforward']!r} must be 0 (off) or 1 (on)")
     if t.parameters.get("payload_mass", 0.0) < 0.0:
         raise HierarchySpecError(f"{path}.parameters.payload_mass", f"{t.parameters['payload_mass']!r} kg must be >= 0")
 

@@ -287,6 +287,11 @@ class WholeBodyController:
     def _check_multi_level(self, spec: HierarchySpecData) -> None:
         """The decomposition (5.41)-(5.52) needs fixed, full-rank rows above the last level."""
         rows = 0
+        for i, lvl in enumerate(spec.levels):
+            for j, t in enumerate(lvl.tasks):
+                if t.parameters.get("feedforward", 0.0) == 1.0:  # (5.58)-(5.60) take the potentials' gradients
+                    raise HierarchySpecError(f"levels[{i}].tasks[{j}].parameters.feedforward", "the multi_level "
+                                             "formulation has no tracking feed-forward; use projector_stack")
         for i, lvl in enumerate(spec.levels[:-1]):
             for j, t in enumerate(lvl.tasks):
                 if t.type not in MULTI_LEVEL_UPPER_TASKS:
@@ -309,7 +314,7 @@ class WholeBodyController:
                 lo, hi = np.array(t.force_min), np.array(t.force_max)
                 limits = (np.stack([lo[:3], hi[:3]], axis=1), np.stack([lo[3:], hi[3:]], axis=1))
             return CartesianImpedance(r, t.frame, k[:3], k[3:], xi, limits[0], limits[1], name=t.name,
-                                      tcp=_tcp_parameter(p, t.name))
+                                      tcp=_tcp_parameter(p, t.name), feedforward=p.get("feedforward", 0.0) == 1.0)
         if t.type == "joint_impedance":
             k = t.stiffness[0] if len(t.stiffness) == 1 else (np.array(t.stiffness) if t.stiffness else 50.0)
             return JointImpedance(r, joints or "all", k, xi, name=t.name)

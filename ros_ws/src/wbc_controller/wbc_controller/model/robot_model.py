@@ -105,6 +105,7 @@ class RobotModel:
         self.joint_groups = {g: self.joint_indices(names, key=f"robot.joint_groups.{g}") for g, names in config.joint_groups.items()}
         # Scratch buffers reused by RobotState (one state per cycle).
         self._data = self.model.createData()
+        self._aux_data = self.model.createData()  # scratch of RobotState.coriolis_product (RNEA)
         self._geom_data = self.create_geometry_data()
         self._cycle = 0
         self._eye = np.eye(self.nv)

@@ -181,6 +181,7 @@ class RobotState:
         self.M, self.g, self.M_inv, self.M_physical = M, g, M_inv, M_phys
         self._C = self._C_phys = self._L = None
         self._frame_J: dict[tuple[int, int], np.ndarray] = {}
+        self._frame_dJ: dict[tuple[int, int], np.ndarray] = {}
         self._joint_J: dict[int, np.ndarray] = {}
         self._collisions: dict[float, CollisionDistances] = {}
         self._collision_rows: dict[float, tuple[np.ndarray, np.ndarray]] = {}
@@ -221,6 +222,23 @@ class RobotState:
         pin.computeCoriolisMatrix(self.robot.model, data, self.q_pin, v_pin)
         return self.robot._ST.dot(data.C).dot(self.robot.S)
 
+    def coriolis_product(self, u: np.ndarray) -> np.ndarray:
+        """(n,) C(y, y_dot) u of this state's C (C_bar with ``base_inertia``) without forming C: the
+        Christoffel form is symmetric, C(v) u = C(u) v, so C(v) u = (h(v + u) - h(v - u)) / 4 with
+        h(v) = C(v) v from two RNEA passes (gravity cancels; base velocities zeroed for C_bar)."""
+        robot = self.robot
+        v, u = self.y_dot, np.asarray(u, dtype=float)
+        if self._n_bar:
+            v, u = v.copy(), u.copy()
+            v[:self._n_bar] = u[:self._n_bar] = 0.0
+        S, zero, data = robot.S, np.zeros(robot.model.nv), robot._aux_data
+        h_plus = pin.rnea(robot.model, data, self.q_pin, S.dot(v + u), zero).copy()
+        h_minus = pin.rnea(robot.model, data, self.q_pin, S.dot(v - u), zero)
+        out = robot._ST.dot(h_plus - h_minus) * 0.25
+        if self._n_bar:
+            out[:self._n_bar] = 0.0
+        return out
+
     @property
     def M_cholesky(self) -> np.ndarray:
         """(n, n) lower Cholesky factor L of M = L L^T (the factorization behind ``M_inv``)."""
@@ -256,6 +274,20 @@ class RobotState:
             J.setflags(write=False)
             self._frame_J[key] = J
         return J
+
+    def frame_jacobian_time_variation(self, frame: str | int, reference_frame=LOCAL_WORLD_ALIGNED) -> np.ndarray:
+        """(6, n) time derivative J_dot(y, y_dot) of :meth:`frame_jacobian` along this state's velocity
+        (Pinocchio's computeJointJacobiansTimeVariation, one pass per frame on first read)."""
+        self._check_fresh()
+        key = (frame, reference_frame)
+        dJ = self._frame_dJ.get(key)
+        if dJ is None:
+            fid = frame if isinstance(frame, int) else self.robot.frame_id(frame)
+            # rewrites oMi and J of this state's q into its Data (same values) and fills dJ
+            pin.computeJointJacobiansTimeVariation(self.robot.model, self.data, self.q_pin, self.v_pin)
+            dJ = self._frame_dJ[key] = _ro(
+                pin.getFrameJacobianTimeVariation(self.robot.model, self.data, fid, reference_frame).dot(self.robot.S))
+        return dJ
 
     def frame_velocity(self, frame: str | int, reference_frame=LOCAL_WORLD_ALIGNED) -> np.ndarray:
         """(6,) spatial velocity of ``frame`` (v, omega) in ``reference_frame``."""

@@ -30,6 +30,21 @@ Sec. 2.2.1 points to: a fixed target gives -D J y_dot exactly, while along a str
 no longer drags the tool back (nor, through the off-diagonal terms of D, off the surface it
 presses on).
 
+With ``feedforward`` the task adds the tracking feed-forward Sec. 2.2.1 points to ("a feed-forward
+term taking x_des_ddot(t) and the corresponding reflected inertia into account"), in the passive
+form of the tracking impedance: with nu the LOCAL twist of the tool, Lambda = (J M^-1 J^T)^-1 its
+reflected inertia and mu = Lambda (J M^-1 C - J_dot) J^+ (J^+ = M^-1 J^T Lambda) its Coriolis term,
+
+    tau_ff = J^T (Lambda nu_dot_des + mu nu_des),
+
+so the tool's task-space dynamics Lambda nu_dot + mu nu = F become Lambda e_ddot + mu e_dot = F for
+the error e = nu - nu_des: the impedance acts on the tracking error (Lambda_dot - 2 mu is skew, as
+for the plain impedance), and a fixed target gives tau_ff = 0, the regulation case of (3.54)
+unchanged. Along a stroke on a surface it keeps the tool's own inertia and Coriolis forces, which
+the tangential motion couples into the pressing direction through the off-diagonal terms of Lambda
+and mu, out of the contact force. ``F`` stays the impedance force (within its limits); tau_ff is
+added to the torque.
+
 A held tool (Table 7.1: stiffness and limits along the TOOL axes, about the tool's origin) is a
 constant ``tcp`` transform of the tool frame in the model frame: the task then controls
 oMt = oMf tcp, with the LOCAL twist of the tool frame Ad(tcp^-1) J_local(f).
@@ -39,6 +54,7 @@ from __future__ import annotations
 
 import math
 
+import eigenpy
 import numpy as np
 import pinocchio as pin
 
@@ -92,6 +108,7 @@ class CartesianImpedance(Task):
         torque_limits: same for the torques [Nm].
         name: task name.
         tcp: pose of the controlled tool frame in ``frame`` (a held tool); None = ``frame`` itself.
+        feedforward: add the tracking feed-forward of a moving target (module doc).
     """
 
     def __init__(
@@ -105,6 +122,7 @@ class CartesianImpedance(Task):
         torque_limits=None,
         name: str | None = None,
         tcp: pin.SE3 | None = None,
+        feedforward: bool = False,
     ) -> None:
         self.name = name or f"cartesian_{frame}"
         self.robot = robot
@@ -131,26 +149,33 @@ class CartesianImpedance(Task):
         self._limited = bool(np.any(np.isfinite(self.lo)) or np.any(np.isfinite(self.hi)))  # else clip = identity
         self._half_inv_k = 0.5 / self.k
         self._damping = DiagonalStiffnessDamping(self.k, self.xi)
+        self._eye6 = np.eye(6)
         self._T0 = np.eye(6)  # T = [[I, [e_p]x], [0, Jlog3]] (filled per cycle)
         self._target = pin.SE3.Identity()
         self._target_velocity: np.ndarray | None = None  # (6,) world-frame v, w of the target; None = fixed
+        self._target_acceleration: np.ndarray | None = None  # (6,) world-frame a, alpha; None = zero
+        self.feedforward = bool(feedforward)
 
     @property
     def target(self) -> pin.SE3:
         """Desired pose of the tool frame in world (a copy)."""
         return pin.SE3(self._target)
 
-    def set_target(self, transform_world_target: pin.SE3, velocity=None) -> None:
+    def set_target(self, transform_world_target: pin.SE3, velocity=None, acceleration=None) -> None:
         """Set the desired tool pose (copied in) and, for a moving target, its (6,) world-frame linear
-        [m/s] and angular [rad/s] velocity; None or zeros = a fixed target."""
+        [m/s] and angular [rad/s] velocity and its (6,) linear [m/s^2] and angular [rad/s^2]
+        acceleration (used by the feed-forward only); None or zeros = a fixed target / no acceleration."""
         self._target = pin.SE3(transform_world_target)
-        if velocity is None:
-            self._target_velocity = None
-            return
-        v = np.array(velocity, dtype=float)
+        self._target_velocity = self._vector6(velocity, "velocity")
+        self._target_acceleration = self._vector6(acceleration, "acceleration")
+
+    def _vector6(self, value, what: str) -> np.ndarray | None:
+        if value is None:
+            return None
+        v = np.array(value, dtype=float)
         if v.shape != (6,) or not np.all(np.isfinite(v)):
-            raise ValueError(f"{self.name}: target velocity must be 6 finite values, got {velocity!r}")
-        self._target_velocity = v if np.any(v) else None
+            raise ValueError(f"{self.name}: target {what} must be 6 finite values, got {value!r}")
+        return v if np.any(v) else None
 
     def pose(self, state: RobotState) -> pin.SE3:
         """World pose of the controlled (tool) frame at ``state`` (a copy)."""
@@ -160,7 +185,27 @@ class CartesianImpedance(Task):
     def set_target_from_state(self, state: RobotState) -> None:
         """Desired pose = current pose (zero error)."""
         self._target = self.pose(state)
-        self._target_velocity = None
+        self._target_velocity = self._target_acceleration = None
+
+    def _feedforward_torque(self, state: RobotState, Jl: np.ndarray, R: np.ndarray) -> np.ndarray:
+        """J^T (Lambda nu_dot_des + mu nu_des) in the LOCAL tool frame of rotation ``R`` (module doc)."""
+        vel, acc = self._target_velocity, self._target_acceleration
+        vx, vy, vz = (0.0, 0.0, 0.0) if vel is None else vel[:3].dot(R).tolist()  # R^T v: desired LOCAL twist
+        wx, wy, wz = (0.0, 0.0, 0.0) if vel is None else vel[3:].dot(R).tolist()
+        ax, ay, az = (0.0, 0.0, 0.0) if acc is None else acc[:3].dot(R).tolist()
+        bx, by, bz = (0.0, 0.0, 0.0) if acc is None else acc[3:].dot(R).tolist()
+        # d/dt (R^T p_dot) = R^T p_ddot - w_l x v_l: the desired LOCAL (body) acceleration
+        nu_dot_des = np.array((ax - (wy * vz - wz * vy), ay - (wz * vx - wx * vz), az - (wx * vy - wy * vx), bx, by, bz))
+        JMi = Jl.dot(state.M_inv)
+        A = JMi.dot(Jl.T)  # Lambda^-1, with reflected_inertia's damping: one Cholesky for both solves
+        llt = eigenpy.LLT(A + (1e-9 * A.trace() / 6.0) * self._eye6)
+        if vel is not None:  # + mu nu_des = Lambda (J M^-1 C - J_dot) J^+ nu_des
+            dJ = state.frame_jacobian_time_variation(self.frame_id, LOCAL)
+            if self._Ad_tcp_inv is not None:
+                dJ = self._Ad_tcp_inv.dot(dJ)
+            u = JMi.T.dot(llt.solve(np.array((vx, vy, vz, wx, wy, wz))))  # J^+ nu_des = M^-1 J^T Lambda nu_des
+            nu_dot_des += JMi.dot(state.coriolis_product(u)) - dJ.dot(u)
+        return llt.solve(nu_dot_des).dot(Jl)
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         oMf = state.data.oMf[self.frame_id]
@@ -192,6 +237,8 @@ class CartesianImpedance(Task):
         if self._limited:
             F = np.minimum(np.maximum(F, self.lo), self.hi)
         tau = F.dot(J)  # J^T F
+        if self.feedforward and (self._target_velocity is not None or self._target_acceleration is not None):
+            tau = tau + self._feedforward_torque(state, Jl, self._target.rotation @ R_e)
         x.setflags(write=False)
         J.setflags(write=False)
         x_dot.setflags(write=False)
