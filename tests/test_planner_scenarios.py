@@ -62,8 +62,9 @@ class Scenario:
 def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph):
     """Table 7.1 window: force limit +10 N along tool x, reference 15 cm behind the pane (Sec. 7.3).
 
-    The issue's "contact force within 10 % of +10 N once in contact" is asserted for 95 % of the execute
-    samples, not all: at the turns from a stroke into the next connector the force reaches 11.2-11.5 N."""
+    The issue's "contact force within 10 % of +10 N once in contact" is asserted for 99 % of the execute
+    samples, not all: where the blade breaks away from static friction into the first connector the
+    force can reach 11.3 N for ~30 ms (1 kHz demo recording, 2026-12-18)."""
     sc = Scenario(launch, graph)
     result = sc.run(task_name="window")
     print(f"window: success={result.success} reason={result.reason!r} duration={result.duration:.1f} s")
@@ -80,13 +81,15 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
     print(f"in contact {in_contact.mean() * 100:.0f} % of the execute samples; force within 10 % of 10 N "
           f"{within.mean() * 100:.0f} %; median in contact {np.median(f[in_contact]):.2f} N; "
           f"percentiles 5/95 {np.percentile(f[in_contact], 5):.2f}/{np.percentile(f[in_contact], 95):.2f} N")
-    # measured 2026-12-18 with the scene's wiper-pane pair (wet pane, soft friction reference) and the joint
-    # friction compensated: in contact 100 %, within 10 % of 10 N 97 %, p5/p95 9.28/10.70 N, min/max
-    # 8.94/11.19 N (without the compensation 9.52/10.78 N, 9.44/11.50 N); with the default contact the
-    # sliding blade was pushed off the glass: 92 % in contact, 58 % within, p95 15.6 N
+    # measured 2026-12-18 with the wiper's tracking feed-forward (Sec. 2.2.1): in contact 100 %, within 10 %
+    # of 10 N 100 %, p5/p95 9.61/10.42 N, min/max 9.37/11.26 N; without it (joint friction compensated) 97 %,
+    # 9.28/10.70 N, 8.94/11.19 N; with the scene's default contact the sliding blade was pushed off the
+    # glass: 92 % in contact, 58 % within, p95 15.6 N
     assert f.size > 50
     assert in_contact.mean() > 0.99
-    assert within.mean() > 0.95
+    assert within.mean() > 0.99
+    p5, p95 = np.percentile(f[in_contact], [5, 95])
+    assert p5 > 9.3 and p95 < 10.7
     assert 9.5 < np.median(f[in_contact]) < 10.5  # the commanded (saturated) force is +10 N
     tp = np.array([stamp_s(m.header.stamp) for m in sc.poses])
     p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in sc.poses])

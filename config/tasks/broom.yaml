@@ -29,7 +29,8 @@ hierarchy:                                   # Table 7.1 order
       tasks:
         - {name: broom, type: cartesian_impedance, frame: broom,
            stiffness: [1000, 500, 300, 200, 10, 500], damping_ratio: [0.7],       # Table 7.1
-           force_min: [-.inf, -.inf, -10.0, -.inf, -.inf, -.inf], force_max: [.inf, .inf, .inf, .inf, .inf, .inf]}
+           force_min: [-.inf, -.inf, -10.0, -.inf, -.inf, -.inf], force_max: [.inf, .inf, .inf, .inf, .inf, .inf],
+           parameters: {feedforward: 1}}                                     # Sec. 2.2.1
     - name: safety
       tasks:
         - {name: self_collision, type: self_collision, damping_ratio: [1.0], parameters: {d0: 0.1, f_max: 50.0}}

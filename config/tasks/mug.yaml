@@ -23,10 +23,12 @@ hierarchy:                                   # Table 7.1 order
       tasks:
         - {name: sponge, type: cartesian_impedance, frame: sponge,
            stiffness: [400, 400, 800, 30, 30, 60], damping_ratio: [0.7],          # Table 7.1
-           force_min: [-20, -20, -20, -.inf, -.inf, -.inf], force_max: [20, 20, 20, .inf, .inf, .inf]}
+           force_min: [-20, -20, -20, -.inf, -.inf, -.inf], force_max: [20, 20, 20, .inf, .inf, .inf],
+           parameters: {feedforward: 1}}                                         # Sec. 2.2.1
         - {name: left_hand, type: cartesian_impedance, frame: left_tcp,
            stiffness: [400, 400, 800, 30, 30, 60], damping_ratio: [0.7],
-           force_min: [-20, -20, -20, -.inf, -.inf, -.inf], force_max: [20, 20, 20, .inf, .inf, .inf]}
+           force_min: [-20, -20, -20, -.inf, -.inf, -.inf], force_max: [20, 20, 20, .inf, .inf, .inf],
+           parameters: {feedforward: 1}}                                         # Sec. 2.2.1
     - name: posture
       tasks:
         - {name: posture, type: joint_impedance,

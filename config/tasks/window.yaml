@@ -24,7 +24,8 @@ hierarchy:                                   # wbc_controller hierarchy schema; 
            stiffness: [100, 500, 1000, 500, 10, 10],                # Table 7.1, tool axes x, y, z
            damping_ratio: [0.7],
            force_min: [-.inf, -.inf, -.inf, -.inf, -.inf, -.inf],   # (-inf/+10, +-inf, +-inf) N
-           force_max: [10.0, .inf, .inf, .inf, .inf, .inf]}
+           force_max: [10.0, .inf, .inf, .inf, .inf, .inf],
+           parameters: {feedforward: 1}}                            # Sec. 2.2.1: the strokes' inertial forces
     - name: safety
       tasks:
         - {name: self_collision, type: self_collision, damping_ratio: [1.0], parameters: {d0: 0.1, f_max: 50.0}}
