@@ -50,6 +50,7 @@ def test_table_7_1_values_reach_the_controller_on_the_tool_frame(robot, name):
     assert list(zip(sent.force_min[:3], sent.force_max[:3])) == limits
     tcp = _tcp_parameter(dict(sent.parameters), sent.name)
     np.testing.assert_allclose(tcp.homogeneous, task.tools[tool].T_grasp_tool, atol=1e-12)
+    assert dict(sent.parameters)["feedforward"] == 1  # the tracking feed-forward (Sec. 2.2.1) reaches it too
 
 
 def test_window_presses_along_the_tool_x_axis_with_10_N(robot):
