@@ -37,9 +37,12 @@ reflected inertia and mu = Lambda (J M^-1 C - J_dot) J^+ (J^+ = M^-1 J^T Lambda)
 
     tau_ff = J^T (Lambda nu_dot_des + mu nu_des),
 
-so the tool's task-space dynamics Lambda nu_dot + mu nu = F become Lambda e_ddot + mu e_dot = F for
-the error e = nu - nu_des: the impedance acts on the tracking error (Lambda_dot - 2 mu is skew, as
-for the plain impedance), and a fixed target gives tau_ff = 0, the regulation case of (3.54)
+so the tool's task-space dynamics Lambda nu_dot + mu nu = F (for a motion without null-space
+velocity; a null-space velocity adds its coupling term as in the regulation case) become
+Lambda e_dot + mu e = F for the twist error e = nu - nu_des: the impedance acts on the tracking
+error, and Lambda_dot - 2 mu is skew also with the dynamically consistent J^+ (it equals
+Lambda J_dot J^+ - its transpose plus J^+^T (M_dot - 2 C) J^+), so the error storage keeps the
+structure of the plain impedance's. A fixed target gives tau_ff = 0, the regulation case of (3.54)
 unchanged. Along a stroke on a surface it keeps the tool's own inertia and Coriolis forces, which
 the tangential motion couples into the pressing direction through the off-diagonal terms of Lambda
 and mu, out of the contact force. ``F`` stays the impedance force (within its limits); tau_ff is
