@@ -77,19 +77,24 @@ def test_trajectory_velocity_is_the_derivative_of_its_pose():
         assert np.all(traj.sample(t)[1] == 0.0) and np.all(traj.sample(t)[2] == 0.0)
 
 
+def _min_jerk_points(t0: float, start: np.ndarray, delta: np.ndarray, T: float, quat: np.ndarray):
+    """A minimum-jerk move sent as the planner sends it: points every 50 ms, central-difference velocities."""
+    t = np.linspace(0.0, T, int(np.ceil(T / 0.05)) + 1)
+    s = t / T
+    p = start + np.outer(10 * s**3 - 15 * s**4 + 6 * s**5, delta)
+    v = np.gradient(p, t, axis=0)
+    v[0] = v[-1] = 0.0
+    return [TrajectoryPoint(t0 + float(tk), pk, quat, vk) for tk, pk, vk in zip(t, p, v)]
+
+
 def test_trajectory_acceleration_is_continuous_and_close_to_the_sampled_motion():
     """A minimum-jerk move of 0.2 m in 1.67 s sent as the planner sends it (points every 50 ms,
     velocities by central differences): the acceleration sample() reports has no jump at the
     points and stays within 3 % of the peak of the true 5.77 L / T^2 profile; the cubic's own second
     derivative would jump by 40 % of it. No angular acceleration (the slerp turns at a constant rate)."""
     T, L = 1.6667, 0.2
-    t = np.linspace(0.0, T, int(np.ceil(T / 0.05)) + 1)
-    s = t / T
-    x = L * (10 * s**3 - 15 * s**4 + 6 * s**5)
-    v = np.gradient(x, t)
-    v[0] = v[-1] = 0.0
-    traj = CartesianTrajectory([TrajectoryPoint(float(tk), np.array([0.0, 0.0, xk]), np.array([0.0, 0.0, 0.0, 1.0]),
-                                                np.array([0.0, 0.0, vk])) for tk, xk, vk in zip(t, x, v)])
+    points = _min_jerk_points(0.0, np.zeros(3), np.array([0.0, 0.0, L]), T, np.array([0.0, 0.0, 0.0, 1.0]))
+    traj = CartesianTrajectory(points)
     ts = np.linspace(1e-3, T - 1e-3, 2000)
     acc = np.array([traj.sample(tk)[2] for tk in ts])
     u = ts / T
@@ -98,7 +103,7 @@ def test_trajectory_acceleration_is_continuous_and_close_to_the_sampled_motion()
     print(f"acceleration error {np.max(np.abs(acc[:, 2] - true)) / peak * 100:.1f} % of the peak {peak:.3f} m/s^2")
     assert np.max(np.abs(acc[:, 2] - true)) < 0.03 * peak
     assert np.all(acc[:, :2] == 0.0) and np.all(acc[:, 3:] == 0.0)
-    jumps = [np.max(np.abs(traj.sample(tk - 1e-9)[2] - traj.sample(tk + 1e-9)[2])) for tk in t[1:-1]]
+    jumps = [np.max(np.abs(traj.sample(p.time - 1e-9)[2] - traj.sample(p.time + 1e-9)[2])) for p in points[1:-1]]
     assert max(jumps) < 1e-6
 
 
@@ -384,16 +389,6 @@ def test_the_viscous_joint_friction_of_the_model_file_is_compensated():
     np.testing.assert_allclose(np.array(list(comp.compute(y, np.zeros(robot.nv), 2e-3, 1e-3).torques.values())),
                                np.array(list(plain.compute(y, np.zeros(robot.nv), 2e-3, 1e-3).torques.values())),
                                atol=1e-9)
-
-
-def _min_jerk_points(t0: float, start: np.ndarray, delta: np.ndarray, T: float, quat: np.ndarray):
-    """A minimum-jerk move sent as the planner sends it: points every 50 ms, central-difference velocities."""
-    t = np.linspace(0.0, T, int(np.ceil(T / 0.05)) + 1)
-    s = t / T
-    p = start + np.outer(10 * s**3 - 15 * s**4 + 6 * s**5, delta)
-    v = np.gradient(p, t, axis=0)
-    v[0] = v[-1] = 0.0
-    return [TrajectoryPoint(t0 + float(tk), pk, quat, vk) for tk, pk, vk in zip(t, p, v)]
 
 
 @pytest.mark.timeout(240)
