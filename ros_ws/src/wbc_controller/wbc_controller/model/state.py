@@ -330,10 +330,17 @@ class RobotState:
         Near kinematic singularities J M^-1 J^T is regularized by ``regularization`` * its trace
         (damped inverse), so Lambda stays finite and positive definite.
         """
-        A = J @ self.M_inv @ J.T
+        _, llt = self.reflected_inertia_solver(J, regularization)
+        return llt.solve(np.eye(J.shape[0]))
+
+    def reflected_inertia_solver(self, J: np.ndarray, regularization: float = 1e-9):
+        """(J M^-1, Cholesky of the regularized J M^-1 J^T): ``llt.solve(x)`` = Lambda x without forming
+        Lambda (the damped inverse of :meth:`reflected_inertia`)."""
+        JMi = J.dot(self.M_inv)
+        A = JMi.dot(J.T)
         m = A.shape[0]
-        eps = regularization * max(float(np.trace(A)) / max(m, 1), 1e-12)
-        return np.linalg.inv(A + eps * np.eye(m))
+        eps = regularization * max(float(A.trace()) / max(m, 1), 1e-12)
+        return JMi, eigenpy.LLT(A + eps * np.eye(m))
 
     # ------------------------------------------------------------------ collision model
 

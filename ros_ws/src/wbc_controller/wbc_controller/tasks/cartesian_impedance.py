@@ -57,7 +57,6 @@ from __future__ import annotations
 
 import math
 
-import eigenpy
 import numpy as np
 import pinocchio as pin
 
@@ -152,7 +151,6 @@ class CartesianImpedance(Task):
         self._limited = bool(np.any(np.isfinite(self.lo)) or np.any(np.isfinite(self.hi)))  # else clip = identity
         self._half_inv_k = 0.5 / self.k
         self._damping = DiagonalStiffnessDamping(self.k, self.xi)
-        self._eye6 = np.eye(6)
         self._T0 = np.eye(6)  # T = [[I, [e_p]x], [0, Jlog3]] (filled per cycle)
         self._target = pin.SE3.Identity()
         self._target_velocity: np.ndarray | None = None  # (6,) world-frame v, w of the target; None = fixed
@@ -199,9 +197,7 @@ class CartesianImpedance(Task):
         bx, by, bz = (0.0, 0.0, 0.0) if acc is None else acc[3:].dot(R).tolist()
         # d/dt (R^T p_dot) = R^T p_ddot - w_l x v_l: the desired LOCAL (body) acceleration
         nu_dot_des = np.array((ax - (wy * vz - wz * vy), ay - (wz * vx - wx * vz), az - (wx * vy - wy * vx), bx, by, bz))
-        JMi = Jl.dot(state.M_inv)
-        A = JMi.dot(Jl.T)  # Lambda^-1, with reflected_inertia's damping: one Cholesky for both solves
-        llt = eigenpy.LLT(A + (1e-9 * A.trace() / 6.0) * self._eye6)
+        JMi, llt = state.reflected_inertia_solver(Jl)  # one Cholesky of Lambda^-1 for both solves
         if vel is not None:  # + mu nu_des = Lambda (J M^-1 C - J_dot) J^+ nu_des
             dJ = state.frame_jacobian_time_variation(self.frame_id, LOCAL)
             if self._Ad_tcp_inv is not None:
