@@ -79,12 +79,12 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
     in_contact = f > 1.0
     within = np.abs(f - 10.0) <= 1.0
     print(f"in contact {in_contact.mean() * 100:.0f} % of the execute samples; force within 10 % of 10 N "
-          f"{within.mean() * 100:.0f} %; median in contact {np.median(f[in_contact]):.2f} N; "
+          f"{within.mean() * 100:.1f} %; median in contact {np.median(f[in_contact]):.2f} N; "
           f"percentiles 5/95 {np.percentile(f[in_contact], 5):.2f}/{np.percentile(f[in_contact], 95):.2f} N")
-    # measured 2026-12-18 with the wiper's tracking feed-forward (Sec. 2.2.1): in contact 100 %, within 10 %
-    # of 10 N 100 %, p5/p95 9.61/10.42 N, min/max 9.37/11.26 N; without it (joint friction compensated) 97 %,
-    # 9.28/10.70 N, 8.94/11.19 N; with the scene's default contact the sliding blade was pushed off the
-    # glass: 92 % in contact, 58 % within, p95 15.6 N
+    # measured 2026-12-18 with the wiper's tracking feed-forward (Sec. 2.2.1), four runs: in contact 100 %,
+    # within 10 % of 10 N 99.5-100 %, p5/p95 9.52-9.61/10.41-10.42 N, min 8.96-9.37 N, max 11.24-11.28 N;
+    # without it (joint friction compensated) 97 %, 9.28/10.70 N, 8.94/11.19 N; with the scene's default
+    # contact the sliding blade was pushed off the glass: 92 % in contact, 58 % within, p95 15.6 N
     assert f.size > 50
     assert in_contact.mean() > 0.99
     assert within.mean() > 0.99
