@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -438,3 +439,18 @@ def test_the_feedforward_parameter_is_validated():
     with pytest.raises(HierarchySpecError, match=r"levels\[0\]\.tasks\[0\]\.parameters\.feedforward: the "
                                                  r"multi_level formulation has no tracking feed-forward"):
         WholeBodyController(config, spec)
+
+
+def test_keyvalue_parameters_are_read_as_numbers_in_every_float_notation():
+    """SetHierarchy carries parameters as diagnostic_msgs/KeyValue strings, written by str(float): '-9e-05'
+    (no dot) is a string to YAML 1.1 and was rejected; every float notation must arrive as that number."""
+    values = {"tcp_x": "-9e-05", "tcp_y": "1.5E+2", "tcp_z": "0.25", "payload_mass": "1", "feedforward": "1.0"}
+    task = {"name": "tcp", "type": "cartesian_impedance", "frame": "right_tcp",
+            "parameters": [{"key": k, "value": v} for k, v in values.items()]}
+    got = spec_from_mapping({"name": "kv", "levels": [{"tasks": [task]}]}).levels[0].tasks[0].parameters
+    assert got == {k: float(v) for k, v in values.items()}
+    for bad, problem in (("true", "True must be a finite number"), ("nan", "nan must be a finite number"),
+                         ("x1", "'x1' must be a finite number")):
+        task["parameters"] = [{"key": "tcp_x", "value": bad}]
+        with pytest.raises(HierarchySpecError, match=re.escape(f"levels[0].tasks[0].parameters.tcp_x: {problem}")):
+            spec_from_mapping({"name": "kv", "levels": [{"tasks": [task]}]})

@@ -175,10 +175,13 @@ def _parse_parameters(raw, path: str) -> dict[str, float]:
     out = {}
     for key, value in items:
         if isinstance(value, str):
-            try:
-                value = yaml.safe_load(value)
-            except yaml.YAMLError:
-                raise HierarchySpecError(f"{path}.{key}", f"{value!r} is not a YAML scalar") from None
+            try:  # float() first: YAML 1.1 reads '-9e-05' (no dot), as str(float) writes it, as a string
+                value = float(value)
+            except ValueError:
+                try:
+                    value = yaml.safe_load(value)
+                except yaml.YAMLError:
+                    raise HierarchySpecError(f"{path}.{key}", f"{value!r} is not a YAML scalar") from None
         out[str(key)] = value
     return out
 
