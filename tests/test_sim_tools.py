@@ -61,6 +61,60 @@ def test_detach_releases_the_tool(sim):
     assert sim.detach_tool("left") is None
 
 
+def _sim_broom_start(sim: Simulator) -> None:
+    """config/sim_broom.yaml's start: torso and both arms in the sweeping pose, no tool yet."""
+    import yaml
+    from ros_graph import REPO_ROOT
+
+    params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
+    sim.set_configuration({n: float(v) for n, _, v in (i.partition(":") for i in params["initial_positions"])})
+    assert params["attach_tools"] == ["right:broom", "left:broom"]
+
+
+def test_a_second_hand_is_welded_to_a_held_tool_where_it_is(sim):
+    """Two-handed broom (Table 7.1): the right hand takes it at its grasp, the left hand, on the stick, is
+    welded where it is -- the broom does not move -- and both keep their grip while the base drives and
+    the arms hang in the safe policy; releasing one hand leaves the broom in the other."""
+    _sim_broom_start(sim)
+    sim.attach_tool("broom", "right")
+    before = sim.site_pose("broom_tcp").matrix()
+    sim.attach_tool("broom", "left")
+    np.testing.assert_array_equal(sim.site_pose("broom_tcp").matrix(), before)
+    assert sim.attached == {"left": "broom", "right": "broom"}
+    assert sim.tool_frame("left") == sim.tool_frame("right") == "broom_tcp"
+
+    def grip(side):
+        return np.linalg.inv(sim.site_pose(f"{side}_grasp").matrix()) @ sim.site_pose("broom_grasp").matrix()
+
+    start = {side: grip(side) for side in ("left", "right")}
+    for _ in range(500):
+        sim.set_base_twist((0.1, 0.0, 0.2))
+        hold(sim, 1)
+    for side in ("left", "right"):
+        drift = np.linalg.norm(grip(side)[:3, 3] - start[side][:3, 3])
+        turn = np.linalg.norm(grip(side)[:3, :3] - start[side][:3, :3])
+        print(f"{side} hand: grip drift {drift * 1e3:.3f} mm, rotation {turn:.1e}")
+        assert drift < 5e-4 and turn < 5e-3
+    assert np.linalg.norm(sim.site_pose("broom_tcp").position - before[:3, 3]) > 0.05  # it went with the robot
+    assert sim.warnings() == {}
+    assert sim.detach_tool("left") == "broom"
+    assert sim.attached == {"left": None, "right": "broom"} and sim.tool_frame("left") == "left_tcp"
+    hold(sim, 200)
+    drift = np.linalg.norm(grip("right")[:3, 3] - start["right"][:3, 3])
+    assert drift < 5e-4  # still in the right hand
+
+
+def test_a_second_hand_away_from_a_held_tool_is_rejected(sim):
+    sim.attach_tool("broom", "right")  # at home the left hand is far from the broom
+    gap = sim.site_pose("left_grasp").position - sim.site_pose("broom_grasp").position
+    assert np.linalg.norm(gap) > 0.3
+    with pytest.raises(CommandError, match=r"'broom' is held by the other hand and the left hand is 0\.\d{3} m from "
+                                           r"it \(a second hand is welded where it is, within 0\.020 m\)"):
+        sim.attach_tool("broom", "left")
+    assert sim.attached == {"left": None, "right": "broom"}
+    assert not sim.data.eq_active[sim.tools["broom"].welds["left"]]
+
+
 def test_contact_wrench_of_the_floor_on_the_broom(sim):
     """The right hand holds the broom; a wrist PD (right_arm_6 -> 0.6 rad, i.e. below the floor) presses the broom head onto the floor.
     The floor pushes back: positive world z force, negative along the tool x axis (the pressing direction of

@@ -48,6 +48,7 @@ TORQUE_JOINT_NAMES: tuple[str, ...] = (
 )
 """The 17 torque-controlled joints, in the order of array commands; each has a ``<motor>`` of the same name."""
 HAND_SIDES = _tools.HAND_SIDES
+_BOTH_HANDS = len(HAND_SIDES)  # body owner of a tool both hands hold (see Simulator._update_body_owner)
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -498,11 +499,15 @@ class Simulator:
         mujoco.mj_forward(self.model, self.data)
 
     # ------------------------------------------------------------------ tools
-    def attach_tool(self, tool: str, side: str) -> None:
+    def attach_tool(self, tool: str, side: str, max_distance: float = 0.02) -> None:
         """Rigidly attach ``tool`` (sponge, wiper, broom) to hand ``side`` at its grasp frame.
 
-        Raises UnknownNameError for an unknown tool or hand, CommandError if the hand already holds a tool or the
-        tool is held by the other hand.
+        A tool the other hand holds is not moved: the second hand is welded to it where both are (a
+        two-handed grip, e.g. the broom of Table 7.1), if the hand's geometry is within ``max_distance``
+        [m] of the tool's. The two welds then close a kinematic loop through the arms.
+
+        Raises UnknownNameError for an unknown tool or hand, CommandError if the hand already holds a tool or
+        the second hand is not at the held tool.
         """
         if tool not in self.tools:
             self._reject(
@@ -519,8 +524,17 @@ class Simulator:
                 f"{side} hand already holds {self.attached[side]!r}; detach it first"
             )
         if tool in self.attached.values():
-            self._reject(f"{tool!r} is already held by the other hand")
-        _tools.attach(self.model, self.data, self.tools[tool], side)
+            limit = self._vector([max_distance], 1, "attach_tool", ("max_distance",))[0]
+            mujoco.mj_kinematics(self.model, self.data)
+            gap = _tools.hand_distance(self.model, self.data, self.tools[tool], self._hand_body[side], limit + 1.0)
+            if gap > limit:
+                self._reject(
+                    f"{tool!r} is held by the other hand and the {side} hand is {gap:.3f} m from it "
+                    f"(a second hand is welded where it is, within {limit:.3f} m)"
+                )
+            _tools.grasp(self.model, self.data, self.tools[tool], side)
+        else:
+            _tools.attach(self.model, self.data, self.tools[tool], side)
         self.attached[side] = tool
         self._update_body_owner()
         mujoco.mj_forward(self.model, self.data)
@@ -687,7 +701,7 @@ class Simulator:
         ncon = d.ncon
         if ncon == 0:
             return
-        owner = self._body_owner  # body id -> 0 (left), 1 (right), -1 (other)
+        owner = self._body_owner  # body id -> 0 (left), 1 (right), 2 (both), -1 (other)
         sides = owner[m.geom_bodyid[d.contact.geom[:ncon]]]  # (ncon, 2)
         hits = np.flatnonzero(
             (sides[:, 0] != sides[:, 1]) & ((sides[:, 0] >= 0) | (sides[:, 1] >= 0))
@@ -707,20 +721,23 @@ class Simulator:
                 if side_idx < 0:
                     continue
                 f_on = -f_world if k == 0 else f_world
-                a = acc[HAND_SIDES[side_idx]]
-                a[0] += f_on
-                a[1] += _cross(p, f_on)
-                a[2] += 1
+                m_on = _cross(p, f_on)
+                for a in (acc.values() if side_idx == _BOTH_HANDS else (acc[HAND_SIDES[side_idx]],)):
+                    a[0] += f_on  # a tool in both hands: each hand reports the wrench on it
+                    a[1] += m_on
+                    a[2] += 1
         for side, (force, torque, n) in acc.items():
             self._wrench_raw[side] = (force, torque, n)
 
     def _update_body_owner(self) -> None:
+        """Body id -> 0 (left hand or its tool), 1 (right), 2 (a tool both hands hold), -1 (other)."""
         owner = np.full(self.model.nbody, -1, dtype=int)
         for k, side in enumerate(HAND_SIDES):
             owner[self._hand_body[side]] = k
             tool = self.attached[side]
             if tool is not None:
-                owner[self.tools[tool].body] = k
+                b = self.tools[tool].body
+                owner[b] = _BOTH_HANDS if owner[b] >= 0 else k
         self._body_owner = owner
 
     # ------------------------------------------------------------------ state

@@ -5,7 +5,8 @@ whose tool frame is the site ``{tool}_tcp`` (x axis = pressing direction, as in 
 holds one weld equality ``grasp_{side}_{tool}`` per hand and tool, inactive at load. Attaching
 teleports the tool so that ``{tool}_grasp`` coincides with the hand's ``{side}_grasp`` site, gives
 it the hand's velocity, writes the weld's relative pose and activates it. Grasping (:func:`grasp`)
-welds the object where it is: the weld's relative pose is the current one, nothing moves.
+welds the object where it is: the weld's relative pose is the current one, nothing moves; a second hand
+is welded to a held tool the same way (a two-handed grip).
 Detaching deactivates the weld (the tool then falls freely). Hand-tool contacts are excluded in the scene.
 """
 
@@ -147,3 +148,15 @@ def grasp(model: mujoco.MjModel, data: mujoco.MjData, tool: ToolGrasp, side: str
 def detach(data: mujoco.MjData, tool: ToolGrasp, side: str) -> None:
     """Release ``tool`` from hand ``side`` (deactivate its weld)."""
     data.eq_active[tool.welds[side]] = 0
+
+
+def hand_distance(model: mujoco.MjModel, data: mujoco.MjData, tool: ToolGrasp, hand_body: int,
+                  distmax: float) -> float:
+    """Smallest signed distance [m] between the geoms of ``hand_body`` and those of ``tool`` (negative:
+    they overlap, as a hand closed around a stick), at most ``distmax``; needs the current kinematics."""
+    hand = np.flatnonzero(model.geom_bodyid == hand_body)
+    own = np.flatnonzero(model.geom_bodyid == tool.body)
+    return min(
+        (mujoco.mj_geomDistance(model, data, int(a), int(b), distmax, None) for a in hand for b in own),
+        default=distmax,
+    )
