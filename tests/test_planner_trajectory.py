@@ -131,6 +131,21 @@ def test_broom_follower_keeps_its_offset(robot):
     np.testing.assert_allclose([T[2, 3] for T in grasps], -0.05 + np.cos(np.radians(50.0)), atol=1e-9)
 
 
+def test_a_follower_without_offset_moves_the_leaders_own_frame(robot):
+    """config/tasks/broom.yaml: the left hand's task controls the same broom head as the right hand's (no
+    offset), so in every phase its trajectory is the leader's, point for point."""
+    broom = load_task(TASKS / "broom.yaml", robot)
+    np.testing.assert_array_equal(broom.followers["broom_left"].T_leader_follower, np.eye(4))
+    for phase in ("approach", "contact", "execute", "retreat"):
+        plan = plan_phase(broom, phase, {"broom": START, "broom_left": START})
+        lead, left = plan.trajectories["broom"], plan.trajectories["broom_left"]
+        np.testing.assert_allclose(left.times, lead.times, atol=0.0)
+        np.testing.assert_allclose(left.positions, lead.positions, atol=1e-12)
+        np.testing.assert_allclose(left.quaternions, lead.quaternions, atol=1e-12)
+        np.testing.assert_allclose(left.tool_positions, lead.tool_positions, atol=1e-12)
+    assert len(plan_phase(broom, "execute", {}).trajectories["broom_left"].times) > 10
+
+
 def test_broom_follower_blends_in_from_its_own_pose(robot):
     """In the approach the follower starts where its hand is and ends on the leader's offset pose."""
     broom = load_task(DATA / "broom_two_hands.yaml", robot)

@@ -250,11 +250,7 @@ def task_from_mapping(data, robot: RobotInfo, source: str = "<mapping>") -> Task
     spec, mapping, frames, task_tools = _hierarchy(r, hierarchy_raw, tools, robot, actuators)
     cartesian = set(frames)
     motions = _motions(r, top.get("motion") or {}, cartesian, task_tools, surfaces, actuators)
-    followers = _followers(r, top.get("followers") or {}, cartesian, motions)
-    for fname, f in followers.items():  # the offset is given in the leader's model frame; it moves its tool frame
-        tool = task_tools.get(f.leader, "")
-        if tool:
-            followers[fname] = Follower(f.task, f.leader, inverse(tools[tool].T_grasp_tool) @ f.T_leader_follower)
+    followers = _followers(r, top.get("followers") or {}, cartesian, motions, task_tools, tools)
     supervision = _supervision(r, top["supervision"], spec)
     reactions = _reactions(r, top.get("reactions") or {}, spec, motions)
     transition_time = r.number(top.get("transition_time", 0.5), "transition_time", positive=True)
@@ -431,7 +427,9 @@ def _stroke(r: _Reader, s, path: str, size) -> Stroke:
     return Stroke(P)
 
 
-def _followers(r: _Reader, raw, cartesian, motions) -> dict[str, Follower]:
+def _followers(r: _Reader, raw, cartesian, motions, task_tools, tools) -> dict[str, Follower]:
+    """The offset is given in the leader's model (grasp) frame and re-expressed in its controlled (tool)
+    frame; without one the follower controls the leader's own frame (a second hand on the leader's tool)."""
     if not isinstance(raw, Mapping):
         raise r.fail("followers", "must be a mapping of Cartesian task name -> {leader, offset}")
     out = {}
@@ -441,11 +439,16 @@ def _followers(r: _Reader, raw, cartesian, motions) -> dict[str, Follower]:
             raise r.fail(path, f"{task!r} is not a cartesian_impedance task of the hierarchy; valid: {sorted(cartesian)}")
         if task in motions:
             raise r.fail(path, f"{task!r} already has a motion; a task either moves or follows")
-        m = r.mapping(f, path, ("leader", "offset"))
+        m = r.mapping(f, path, ("leader",), ("offset",))
         leader = r.string(m["leader"], f"{path}.leader")
         if leader not in motions:
             raise r.fail(f"{path}.leader", f"unknown leader {leader!r}; valid (tasks with a motion): {sorted(motions)}")
-        out[str(task)] = Follower(str(task), leader, r.pose(m["offset"], f"{path}.offset"))
+        offset = np.eye(4)
+        if "offset" in m:
+            offset = r.pose(m["offset"], f"{path}.offset")
+            if task_tools.get(leader, ""):
+                offset = inverse(tools[task_tools[leader]].T_grasp_tool) @ offset
+        out[str(task)] = Follower(str(task), leader, offset)
     return out
 
 

@@ -202,13 +202,17 @@ def follow(task: str, leader: FrameTrajectory, T_leader_follower: np.ndarray) ->
 
 
 def _blend_from(traj: FrameTrajectory, T_world_start: np.ndarray) -> FrameTrajectory:
-    """Start ``traj`` at ``T_world_start`` and reach it by its end (weight: min-jerk over the phase)."""
+    """Start ``traj`` at ``T_world_start``: its points plus the start's offset from its first point, which
+    fades out by its end (weight: min-jerk over the phase). A follower that starts on its path (a second
+    hand on the leader's tool) follows it exactly."""
     from .geometry import quat_to_matrix
 
     w, _ = min_jerk(traj.times / traj.duration) if traj.duration > 0.0 else (np.ones(1), None)
-    p0, R0 = T_world_start[:3, 3], T_world_start[:3, :3]
-    pos = (1.0 - w)[:, None] * p0 + w[:, None] * traj.positions
-    rots = np.array([R0 @ exp3(wk * log3(R0.T @ quat_to_matrix(q))) for wk, q in zip(w, traj.quaternions)])
+    rots = [quat_to_matrix(q) for q in traj.quaternions]
+    dp = T_world_start[:3, 3] - traj.positions[0]
+    dR = log3(T_world_start[:3, :3] @ rots[0].T)  # world-frame rotation from the path's start to the pose
+    pos = traj.positions + (1.0 - w)[:, None] * dp
+    rots = np.array([exp3((1.0 - wk) * dR) @ R for wk, R in zip(w, rots)])
     return frame_trajectory(traj.task, ToolPath(traj.times, pos, rots), np.eye(4))
 
 
