@@ -28,7 +28,7 @@ sys.path.insert(0, str(ROOT / "tests"))
 
 from ros_graph import NodeProcess, TestGraph, entry_script  # noqa: E402
 
-TOOLS = {"window": ["right:wiper"], "mug": ["right:sponge"], "broom": ["right:broom"]}  # held from the start
+TOOLS = {"window": ["right:wiper"], "mug": ["right:sponge"], "broom": ["right:broom", "left:broom"]}  # held from the start
 # the simulator's start, loaded after config/sim.yaml (the broom task starts in a sweeping pose, not at home)
 SIM_START = {"broom": ROOT / "config" / "sim_broom.yaml"}
 

@@ -14,9 +14,10 @@ DATA = REPO_ROOT / "tests" / "data" / "planner"
 
 
 class Scenario:
-    """sim (scene + a tool in the right hand) + controller + planner; records decisions, tool poses and wrenches."""
+    """sim (scene + a tool in the right hand, or the tools ``sim_params`` attach) + controller + planner; records
+    decisions, tool poses and wrenches (of the right hand's tool)."""
 
-    def __init__(self, launch, graph, tool: str = "wiper", sim_params: tuple[str, ...] = ()) -> None:
+    def __init__(self, launch, graph, tool: str | None = "wiper", sim_params: tuple[str, ...] = ()) -> None:
         from diagnostic_msgs.msg import DiagnosticArray
         from geometry_msgs.msg import PoseStamped, WrenchStamped
         from rclpy.action import ActionClient
@@ -35,8 +36,9 @@ class Scenario:
         planner = launch(entry_script("task_planner", "planner_node"), "--ros-args", "--params-file",
                          str(REPO_ROOT / "config" / "planner.yaml"))
         graph.wait_for_node("/task_planner", timeout=30.0, process=planner)
+        attach = () if tool is None else ("-p", f"attach_tools:=['right:{tool}']")
         start_sim(launch, graph, "--ros-args", *sim_params, "-p", "mode:=lockstep", "-p", "lockstep_timeout:=2.0",
-                  "-p", "scene:=scene", "-p", f"attach_tools:=['right:{tool}']", "-p", "aux_decimation:=10")
+                  "-p", "scene:=scene", *attach, "-p", "aux_decimation:=10")
         assert self.client.wait_for_server(timeout_sec=20.0)
 
     def _on_diag(self, msg) -> None:
@@ -164,14 +166,15 @@ def test_mug_cleaning_completes_with_the_sponge_inside_the_cup(launch, graph):
 
 
 def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
-    """Table 7.1 broom in the right hand from config/sim_broom.yaml's sweeping pose: pressing limit -10 N along
-    the tool z (the floor normal), reference 5 cm below the floor; three 20 cm strokes forward and back (Sec. 7.3).
+    """Table 7.1 broom in both hands from config/sim_broom.yaml's sweeping pose: pressing limit -10 N along the
+    tool z (the floor normal, -5 N per hand), reference 5 cm below the floor; three 18 cm strokes forward and
+    back (Sec. 7.3), 8 cm apart, in front of the wall below the window.
 
-    The head stays on the floor during the stroke phase (98 % of the samples asserted, 100 % measured)."""
+    The head stays on the floor during the stroke phase (97 % of the samples asserted, 99 % measured)."""
     from task_planner.geometry import quat_to_matrix
 
-    sc = Scenario(launch, graph, tool="broom", sim_params=("--params-file", str(REPO_ROOT / "config" / "sim.yaml"),
-                                                           "--params-file", str(REPO_ROOT / "config" / "sim_broom.yaml")))
+    sc = Scenario(launch, graph, tool=None, sim_params=("--params-file", str(REPO_ROOT / "config" / "sim.yaml"),
+                                                        "--params-file", str(REPO_ROOT / "config" / "sim_broom.yaml")))
     result = sc.run(task_name="broom")
     print(f"broom: success={result.success} reason={result.reason!r} duration={result.duration:.1f} s")
     assert result.success, result.reason
@@ -189,12 +192,15 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
           f"floor force median {np.median(f_up[in_contact]):.1f} N, p95 {np.percentile(f_up[in_contact], 95):.1f} N; "
           f"head x {head[:, 0].min():.3f}..{head[:, 0].max():.3f} m, y {head[:, 1].min():.3f}..{head[:, 1].max():.3f} m, "
           f"z {head[:, 2].min():.3f}..{head[:, 2].max():.3f} m")
-    # measured 2026-12-18 (strokes at 0.1 m/s, the scene's broom-floor pair): in contact 100 % of the samples,
-    # floor force median 9.8 N / p95 10.9 N, head z 0.021..0.025 m (0.022 m = resting on its edge); with the
-    # default contact (solref 0.08 s) 83 %, 9.6 / 12.7 N; with the objects' stiff contact 64 %, 11.1 / 23.4 N
-    assert in_contact.mean() > 0.98
+    # measured 2026-12-21, two hands (strokes at 0.1 m/s, the scene's broom-floor pair), three runs: in contact
+    # 98.8-99 % of the samples, floor force median 9.8 N / p95 12.0-12.1 N, head z 0.022..0.025 m (0.022 m =
+    # resting on its edge). The excursions are the head's static friction giving way where a stroke or a
+    # connector starts (a short hop, then up to 16 N). One hand (2026-12-18): 100 %, 9.8 / 10.9 N; two hands
+    # without the tracking feed-forward: 98.5 %, p5/p95 4.5/13.1 N
+    assert in_contact.mean() > 0.97
     assert head[:, 2].max() < 0.05
-    assert head[:, 0].max() - head[:, 0].min() > 0.15  # strokes of 20 cm commanded
-    assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 10 cm apart
+    assert head[:, 0].max() - head[:, 0].min() > 0.15  # strokes of 18 cm commanded (6.7 deg left of world x)
+    assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 8 cm apart, 0.18 m wide with the strokes' yaw
     assert head[:, 2].min() < 0.03  # the head reaches the floor (the tool frame is its bottom face)
-    assert np.percentile(f_up[in_contact], 95) < 12.0  # pressing at the -10 N limit, not chattering
+    assert 9.0 < np.median(f_up[in_contact]) < 10.5  # pressing at the -10 N limit (2 x 5 N)
+    assert np.percentile(f_up[in_contact], 95) < 13.0  # not chattering

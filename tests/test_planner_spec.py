@@ -25,12 +25,13 @@ def _task(spec, name):
     return next(t for lvl in spec.levels for t in lvl.tasks if t.name == name)
 
 
-# Table 7.1 in tool axes (x, y, z): translational [N/m], rotational [Nm/rad], force limits [N]
+# Table 7.1 in tool axes (x, y, z): translational [N/m], rotational [Nm/rad], force limits [N]; the tools
+# whose Cartesian tasks share the Table 7.1 frame (the broom: one task per hand)
 TABLE_7_1 = {
-    "mug": ("sponge", (400, 400, 800), (30, 30, 60), [(-20, 20)] * 3, ["left_arm", "right_arm", "torso"]),
-    "window": ("wiper", (100, 500, 1000), (500, 10, 10), [(-INF, 10), (-INF, INF), (-INF, INF)],
+    "mug": (("sponge",), (400, 400, 800), (30, 30, 60), [(-20, 20)] * 3, ["left_arm", "right_arm", "torso"]),
+    "window": (("wiper",), (100, 500, 1000), (500, 10, 10), [(-INF, 10), (-INF, INF), (-INF, INF)],
                ["right_arm", "torso", "base"]),
-    "broom": ("broom", (1000, 500, 300), (200, 10, 500), [(-INF, INF), (-INF, INF), (-10, INF)],
+    "broom": (("broom", "broom_left"), (1000, 500, 300), (200, 10, 500), [(-INF, INF), (-INF, INF), (-10, INF)],
               ["left_arm", "right_arm", "torso", "base"]),
 }
 
@@ -38,19 +39,24 @@ TABLE_7_1 = {
 @pytest.mark.parametrize("name", sorted(TABLE_7_1))
 def test_table_7_1_values_reach_the_controller_on_the_tool_frame(robot, name):
     """Sent on the hand's grasp frame with the tool frame as tcp_* parameters; the stiffness and the
-    limits are Table 7.1's, unchanged, along the tool axes."""
+    limits are Table 7.1's along the tool axes: unchanged for a one-handed tool, split between the hands
+    that hold the broom so that their sum on the head is Table 7.1's."""
     from wbc_controller.whole_body import _tcp_parameter
 
-    tool, k_t, k_r, limits, actuators = TABLE_7_1[name]
+    tools, k_t, k_r, limits, actuators = TABLE_7_1[name]
     task = load_task(TASKS / f"{name}.yaml", robot)
     assert sorted(task.actuators) == sorted(actuators)
-    sent = _task(task.hierarchy, tool)
-    assert sent.frame == f"{task.tools[tool].hand}_grasp"
-    assert sent.stiffness == (*k_t, *k_r)
-    assert list(zip(sent.force_min[:3], sent.force_max[:3])) == limits
-    tcp = _tcp_parameter(dict(sent.parameters), sent.name)
-    np.testing.assert_allclose(tcp.homogeneous, task.tools[tool].T_grasp_tool, atol=1e-12)
-    assert dict(sent.parameters)["feedforward"] == 1  # the tracking feed-forward (Sec. 2.2.1) reaches it too
+    sent = [_task(task.hierarchy, tool) for tool in tools]
+    assert [s.frame for s in sent] == [f"{task.tools[tool].hand}_grasp" for tool in tools]
+    assert tuple(sum(k) for k in zip(*(s.stiffness for s in sent))) == (*k_t, *k_r)
+    assert [(sum(lo), sum(hi)) for lo, hi in zip(zip(*(s.force_min[:3] for s in sent)),
+                                                   zip(*(s.force_max[:3] for s in sent)))] == limits
+    assert len({(s.stiffness, s.force_min, s.force_max) for s in sent}) == 1  # an equal share per hand
+    for s, tool in zip(sent, tools):
+        tcp = _tcp_parameter(dict(s.parameters), s.name)
+        np.testing.assert_allclose(tcp.homogeneous, task.tools[tool].T_grasp_tool, atol=1e-12)
+        assert dict(s.parameters)["feedforward"] == 1  # the tracking feed-forward (Sec. 2.2.1) reaches it too
+    assert sum(task.tools[t].mass for t in tools) == pytest.approx({"mug": 0.07, "window": 0.23, "broom": 0.7}[name])
 
 
 def test_window_presses_along_the_tool_x_axis_with_10_N(robot):
@@ -76,7 +82,8 @@ def test_tool_transforms_match_the_simulator(robot):
     """grasp_tcp of the YAML = justin_sim's transform_grasp_tcp (sponge, wiper); the broom's Table 7.1
     frame is the sim's broom_tcp turned by -35 deg about its y axis (the head's long axis): with the stick
     55 deg from the vertical its z axis (pressing limit -10 N) is the floor normal; the tool masses and
-    centres of mass are the sim's."""
+    centres of mass are the sim's (the broom's shared by its two hands)."""
+    import mujoco
     from justin_sim import SimConfig, Simulator
 
     sim = Simulator(SimConfig(scene="scene"))
@@ -87,13 +94,42 @@ def test_tool_transforms_match_the_simulator(robot):
     T = load_task(TASKS / "broom.yaml", robot).tools["broom"].T_grasp_tool
     np.testing.assert_allclose(T[:3, 3], T_sim[:3, 3], atol=1e-9)
     np.testing.assert_allclose(T[:3, :3], T_sim[:3, :3] @ rot_y(np.radians(-35.0)), atol=1e-9)
-    import mujoco
-
-    for name, tool_name in (("mug", "sponge"), ("window", "wiper"), ("broom", "broom")):
+    for name, tool_name in (("mug", "sponge"), ("window", "wiper")):
         body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, tool_name)
         tool = load_task(TASKS / f"{name}.yaml", robot).tools[tool_name]
         assert tool.mass == pytest.approx(sim.model.body_mass[body], abs=1e-9), tool_name
         np.testing.assert_allclose(tool.com, sim.model.body_ipos[body], atol=1e-7)
+    broom = load_task(TASKS / "broom.yaml", robot).tools
+    body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, "broom")
+    assert broom["broom"].mass + broom["broom_left"].mass == pytest.approx(sim.model.body_mass[body], abs=1e-9)
+    np.testing.assert_allclose(broom["broom"].com, sim.model.body_ipos[body], atol=1e-7)
+
+
+def test_the_left_hands_broom_frame_is_the_head_where_sim_broom_yaml_grips_it(robot):
+    """config/sim_broom.yaml welds the left hand to the broom where it is; broom_left's grasp_tcp is the
+    right hand's broom frame seen from the left grasp there, and its com the broom's centre of mass."""
+    import mujoco
+    import yaml
+    from justin_sim import SimConfig, Simulator
+
+    params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
+    sim = Simulator(SimConfig(scene="scene"))
+    sim.set_configuration({n: float(v) for n, _, v in (i.partition(":") for i in params["initial_positions"])})
+    for item in params["attach_tools"]:
+        side, _, tool = item.partition(":")
+        sim.attach_tool(tool, side)
+    assert sim.attached == {"left": "broom", "right": "broom"}
+
+    def pose(site):
+        return sim.site_pose(site).matrix()
+
+    tools = load_task(TASKS / "broom.yaml", robot).tools
+    T_head = pose("right_grasp") @ tools["broom"].T_grasp_tool
+    np.testing.assert_allclose(pose("left_grasp") @ tools["broom_left"].T_grasp_tool, T_head, atol=2e-5)
+    body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, "broom")
+    com = pose("left_grasp") @ np.r_[tools["broom_left"].com, 1.0]
+    np.testing.assert_allclose(com[:3], sim.data.xipos[body], atol=2e-5)
+    np.testing.assert_allclose(T_head[:3, 2], [0.0, 0.0, 1.0], atol=np.sin(np.radians(1.7)))  # z ~ the floor normal
 
 
 def test_surfaces_point_into_the_objects(robot):

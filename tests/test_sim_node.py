@@ -154,8 +154,9 @@ def test_malformed_commands_are_rejected_with_diagnostics(launch, graph):
 
 
 def test_initial_positions_set_the_start_pose_before_the_tools_attach(launch, graph):
-    """config/sim_broom.yaml: the right arm starts in the sweeping pose (joint states = the file's values), the broom
-    is welded there (its head 12 cm above the floor, 1.05 m in front, 0.35 m to the right), and a bad entry ends the node naming it."""
+    """config/sim_broom.yaml: torso and arms start in the sweeping pose (joint states = the file's values), the broom
+    is welded there to both hands (its head 12 cm above the floor, 1.17 m in front, 0.33 m to the right; both hands
+    report it as their tool), and a bad entry ends the node naming it."""
     import yaml
     from geometry_msgs.msg import PoseStamped
     from ros_graph import REPO_ROOT, entry_script
@@ -163,17 +164,20 @@ def test_initial_positions_set_the_start_pose_before_the_tools_attach(launch, gr
 
     params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
     expected = {n: float(v) for n, _, v in (item.partition(":") for item in params["initial_positions"])}
-    states, tools = [], []
+    states, tools, left = [], [], []
     graph.node.create_subscription(JointState, "/joint_states", states.append, 10)
     graph.node.create_subscription(PoseStamped, "/tool_poses/right", tools.append, 10)
+    graph.node.create_subscription(PoseStamped, "/tool_poses/left", left.append, 10)
     proc = start_sim(launch, graph, "--ros-args", "--params-file", str(REPO_ROOT / "config" / "sim.yaml"),
                      "--params-file", str(REPO_ROOT / "config" / "sim_broom.yaml"), "-p", "mode:=lockstep")
-    graph.spin_until(lambda: states and tools, 30.0, "the first state and tool pose")
+    graph.spin_until(lambda: states and tools and left, 30.0, "the first state and tool poses")
     position = dict(zip(states[0].name, states[0].position))
     for name, value in expected.items():
         assert position[name] == pytest.approx(value, abs=1e-9), name
     p = tools[0].pose.position
-    np.testing.assert_allclose([p.x, p.y, p.z], [1.05, -0.35, 0.12], atol=2e-3)  # the broom head, held
+    np.testing.assert_allclose([p.x, p.y, p.z], [1.170, -0.330, 0.120], atol=2e-3)  # the broom head, held
+    pl = left[0].pose.position
+    np.testing.assert_allclose([pl.x, pl.y, pl.z], [p.x, p.y, p.z], atol=1e-9)  # the left hand holds it too
     proc.stop()
 
     bad = launch(entry_script("justin_sim", "sim_node"), "--ros-args", "-p", "initial_positions:=['right_arm_9:0.1']")
