@@ -167,12 +167,15 @@ def test_mug_cleaning_completes_with_the_sponge_inside_the_cup(launch, graph):
 
 def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
     """Table 7.1 broom in both hands from config/sim_broom.yaml's sweeping pose: pressing limit -10 N along the
-    tool z (the floor normal, -5 N per hand), reference 5 cm below the floor; three 18 cm strokes forward and
-    back (Sec. 7.3), 8 cm apart, in front of the wall below the window.
+    tool z (the floor normal, -5 N per hand), reference 5 cm below the floor; three 44 cm strokes back and
+    forth (Sec. 7.3), 8 cm apart, from the wall below the window toward the robot, which backs off.
 
-    The head stays on the floor during the stroke phase (97 % of the samples asserted, 99 % measured)."""
+    The head stays on the floor during the stroke phase (98 % of the samples asserted, 99.6-100 % measured)."""
+    from nav_msgs.msg import Odometry
     from task_planner.geometry import quat_to_matrix
 
+    odom = []
+    graph.node.create_subscription(Odometry, "/odom", odom.append, 100000)
     sc = Scenario(launch, graph, tool=None, sim_params=("--params-file", str(REPO_ROOT / "config" / "sim.yaml"),
                                                         "--params-file", str(REPO_ROOT / "config" / "sim_broom.yaml")))
     result = sc.run(task_name="broom")
@@ -192,15 +195,20 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
           f"floor force median {np.median(f_up[in_contact]):.1f} N, p95 {np.percentile(f_up[in_contact], 95):.1f} N; "
           f"head x {head[:, 0].min():.3f}..{head[:, 0].max():.3f} m, y {head[:, 1].min():.3f}..{head[:, 1].max():.3f} m, "
           f"z {head[:, 2].min():.3f}..{head[:, 2].max():.3f} m")
-    # measured 2026-12-21, two hands (strokes at 0.1 m/s, the scene's broom-floor pair), three runs: in contact
-    # 98.8-99 % of the samples, floor force median 9.8 N / p95 12.0-12.1 N, head z 0.022..0.025 m (0.022 m =
-    # resting on its edge). The excursions are the head's static friction giving way where a stroke or a
-    # connector starts (a short hop, then up to 16 N). One hand (2026-12-18): 100 %, 9.8 / 10.9 N; two hands
-    # without the tracking feed-forward: 98.5 %, p5/p95 4.5/13.1 N
-    assert in_contact.mean() > 0.97
+    base = np.array([[m.pose.pose.position.x, m.pose.pose.position.y] for m in odom
+                     if t0 < stamp_s(m.header.stamp) < t1])
+    travel = np.linalg.norm(base - base[0], axis=1).max()
+    print(f"base: {travel * 100:.1f} cm from where the strokes began")
+    # measured 2026-12-21, two hands, 44 cm strokes at 0.1 m/s (the scene's broom-floor pair), demo and long
+    # test: in contact 99.6-100 % of the samples, floor force median 9.8-9.9 N, p95 10.8-11.1 N, head z
+    # 0.021..0.025 m (0.022 m = resting on its edge); the base moved 10-16 cm. The excursions are the head's static friction
+    # giving way where a stroke or a connector starts. 18 cm strokes in front (no base motion): 99 %, p95 12.1 N;
+    # one hand (2026-12-18): 100 %, p95 10.9 N; two hands without the tracking feed-forward: p5/p95 4.5/13.1 N
+    assert in_contact.mean() > 0.98
+    assert travel > 0.05  # the base takes part (Table 7.1: "both arms, torso, base")
     assert head[:, 2].max() < 0.05
-    assert head[:, 0].max() - head[:, 0].min() > 0.15  # strokes of 18 cm commanded (6.7 deg left of world x)
-    assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 8 cm apart, 0.18 m wide with the strokes' yaw
+    assert head[:, 0].max() - head[:, 0].min() > 0.38  # strokes of 44 cm commanded (6.7 deg left of world x)
+    assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 8 cm apart, 0.21 m wide with the strokes' yaw
     assert head[:, 2].min() < 0.03  # the head reaches the floor (the tool frame is its bottom face)
     assert 9.0 < np.median(f_up[in_contact]) < 10.5  # pressing at the -10 N limit (2 x 5 N)
-    assert np.percentile(f_up[in_contact], 95) < 13.0  # not chattering
+    assert np.percentile(f_up[in_contact], 95) < 12.0  # not chattering

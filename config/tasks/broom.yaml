@@ -25,10 +25,10 @@ tools:
     mass: 0.35                               # the other half
     com: [-0.35075, -0.00010, -0.00007]      # the broom's centre of mass in the left grasp frame [m]
 surfaces:
-  floor_patch:
-    position: [1.12, -0.33, 0.0]                       # under the head's start (1.17, -0.33), the wall below the
-    rpy: [1.5707963267948966, 1.5707963267948966, 0.1164]   # window at x >= 1.27 m; x = -world z (into the floor),
-    size: [0.4, 0.4]                                   # y = the head's start heading (6.67 deg left of world x)
+  floor_patch:                                       # in front of the robot, along the head's start heading
+    position: [0.98, -0.33, 0.0]                       # (6.67 deg left of world x); the head starts at (1.17,
+    rpy: [1.5707963267948966, 1.5707963267948966, 0.1164]   # -0.33), the wall below the window at x >= 1.27 m.
+    size: [0.5, 0.4]                                   # x = -world z (into the floor), y = forward, z = right
 hierarchy:                                   # Table 7.1 order
   name: broom
   projector_type: augmented_dynamic
@@ -75,10 +75,10 @@ motion:
     speed: 0.1                               # at 0.2 m/s the head hops off the floor (up to 8 cm; contact 42 % -> 64 %)
     approach_speed: 0.15
     contact_speed: 0.05
-    strokes:                                 # (y = forward, z = right) on the floor: forward and back
-      - line: [[-0.09, -0.08], [0.09, -0.08]]
-      - line: [[0.09, 0.0], [-0.09, 0.0]]
-      - line: [[-0.09, 0.08], [0.09, 0.08]]
+    strokes:                                 # (y, z) on the floor: 44 cm pulled back toward the robot, pushed
+      - line: [[0.22, -0.08], [-0.22, -0.08]]   # forward, pulled back, in lanes 8 cm apart. Pulled back past
+      - line: [[-0.22, 0.0], [0.22, 0.0]]       # x ~ 1 m the right hand (top of the stick) nears the hip: the
+      - line: [[0.22, 0.08], [-0.22, 0.08]]     # base backs off (Ch. 5 admittance) and the torso turns
     approach_alternatives:
       - []
       - [[-0.25, 0.0, -0.15]]                # re-planned: over a via point 25 cm up and 15 cm left
