@@ -1,0 +1,128 @@
+"""The Sec. 7.3 window wiping in process (no ROS): the pressing force at 1 kHz, and what shapes it.
+
+The planner's phase trajectories (``config/tasks/window.yaml``: approach, contact, execute), the
+controller with the node's parameters (``config/controller.yaml``), the default hierarchy switched to
+the window's over 0.5 s, and the MuJoCo scene with the wiper in the right hand. Each phase starts when
+the previous one's reference has stopped plus a settle time (the planner node waits for the storage
+to converge instead). Torques are computed once per 1 ms step and held over it.
+
+The variants switch off one mechanism each, to see what the force band owes to it: the base's motion
+(an infinite dead band before the admittance), the coupling compensation (5.14), the platform
+singularity shaping (Sec. 3.2). Table 7.1's claim: within 10 % of the +10 N limit once in contact.
+
+Run: ``python examples/ch7_window_in_process.py`` -> a table (about 1 min per variant).
+"""
+
+from __future__ import annotations
+
+import argparse
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+import numpy as np
+import yaml
+from justin_sim import SimConfig, Simulator
+from task_planner import RobotInfo, load_task, plan_phase
+from wbc_controller.environment import load_environment
+from wbc_controller.hierarchy_spec import load_hierarchy
+from wbc_controller.trajectory import CartesianTrajectory, TrajectoryPoint
+from wbc_controller.whole_body import ControllerConfig, WholeBodyController
+
+ROOT = Path(__file__).resolve().parents[1]
+ROBOT = ROOT / "config" / "robots" / "justin.yaml"
+APPROACH_SETTLE = 1.5  # [s] after the approach's reference stopped
+VARIANTS = {  # name -> ControllerConfig overrides
+    "as configured": {},
+    "base never moving": {"base_force_threshold": (1e9, 1e9)},
+    "no coupling compensation": {"coupling_compensation": False},
+    "no platform shaping": {"platform_singularity": False},
+}
+
+
+@dataclass
+class Run:
+    """The execute phase: time from its start [s], pressing force [N] (the pane's reaction along -x_tool)."""
+
+    t: np.ndarray
+    force: np.ndarray
+
+    def summary(self) -> dict[str, float]:
+        f = self.force
+        c = f > 1.0
+        band = (f > 9.0) & (f < 11.0)
+        return {"in contact [%]": 100 * c.mean(), "within 9-11 N [%]": 100 * band[c].mean(),
+                "min [N]": f[c].min(), "max [N]": f[c].max(), "p5 [N]": np.percentile(f[c], 5),
+                "p95 [N]": np.percentile(f[c], 95)}
+
+
+def controller_config(**overrides) -> ControllerConfig:
+    """The node's controller parameters (config/controller.yaml), with ``overrides``."""
+    p = yaml.safe_load((ROOT / "config" / "controller.yaml").read_text())["wbc_controller"]["ros__parameters"]
+    config = ControllerConfig(
+        robot_yaml=ROBOT, admittance_mass=tuple(p["admittance_mass"]), admittance_damping=tuple(p["admittance_damping"]),
+        coupling_compensation=p["coupling_compensation"], joint_damping=p["joint_damping"],
+        friction_compensation=p["friction_compensation"],
+        torque_limit=dict(zip(p["torque_limit_joints"], p["torque_limit_values"])),
+        default_torque_limit=p["default_torque_limit"], max_base_speed=tuple(p["max_base_speed"]),
+        max_base_accel=tuple(p["max_base_accel"]), transition_time=p["transition_time"],
+        base_force_threshold=tuple(p["base_force_threshold"]), formulation=p["formulation"],
+        platform_singularity=p["platform_singularity"], platform_field=tuple(p["platform_field"]),
+        obstacles=load_environment(ROOT / p["environment_file"]))
+    return replace(config, **overrides)
+
+
+def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: float | None = None) -> Run:
+    """Approach, contact and ``execute_time`` [s] of the execute phase (None: all of it)."""
+    task = load_task(ROOT / "config" / "tasks" / "window.yaml", RobotInfo.from_yaml(ROBOT))
+    sim = Simulator(SimConfig(scene="scene"))
+    sim.attach_tool("wiper", "right")
+    ctl = WholeBodyController(config, load_hierarchy(ROOT / "config" / "hierarchies" / "justin_default.yaml"))
+    t, force = [], []
+
+    def step(n: int, record: bool = False) -> None:
+        for _ in range(n):
+            s = sim.state(include_tools=False)
+            y, y_dot = ctl.generalized(dict(zip(s.joint_names, s.position)), dict(zip(s.joint_names, s.velocity)),
+                                       tuple(s.base_pose), tuple(s.base_twist))
+            out = ctl.compute(y, y_dot, s.time, 1e-3, report=False)
+            sim.set_joint_torques(out.torques)
+            sim.set_base_twist(out.base_twist)
+            sim.step()
+            if record:
+                t.append(s.time)
+                force.append(-sim.tool_wrench("right").force[0])
+
+    step(1000)
+    ctl.set_hierarchy(task.hierarchy, sim.state(include_tools=False).time, 0.5)
+    step(1000)
+    for phase, settle in (("approach", APPROACH_SETTLE), ("contact", contact_settle), ("execute", 0.0)):
+        plan = plan_phase(task, phase, {"wiper": sim.tool_pose("right").matrix()})
+        t0 = sim.state(include_tools=False).time
+        for name, tr in plan.trajectories.items():
+            ctl.set_trajectory(name, CartesianTrajectory([
+                TrajectoryPoint(t0 + float(tk), np.array(p), np.array(q), np.array(v))
+                for tk, p, q, v in zip(tr.times, tr.positions, tr.quaternions, tr.velocities)]))
+        duration = plan.duration if phase != "execute" or execute_time is None else execute_time
+        step(round((duration + settle) * 1000), record=phase == "execute")
+    return Run(np.array(t) - t[0], np.array(force))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--contact-settle", type=float, nargs="+", default=[0.2, 1.5],
+                        help="settle times after the contact phase [s]")
+    args = parser.parse_args()
+    rows = []
+    for name, overrides in VARIANTS.items():
+        for settle in args.contact_settle:
+            r = run(controller_config(**overrides), settle)
+            rows.append((name, settle, r.summary()))
+            print(f"{name}, contact settle {settle:.1f} s: done", flush=True)
+    keys = list(rows[0][2])
+    print(f"\n{'variant':28s} {'settle [s]':>10s} " + " ".join(f"{k:>17s}" for k in keys))
+    for name, settle, s in rows:
+        print(f"{name:28s} {settle:10.1f} " + " ".join(f"{s[k]:17.2f}" for k in keys))
+
+
+if __name__ == "__main__":
+    main()
