@@ -23,7 +23,6 @@ import numpy as np
 import yaml
 from justin_sim import SimConfig, Simulator
 from task_planner import RobotInfo, load_task, plan_phase
-from wbc_controller.environment import load_environment
 from wbc_controller.hierarchy_spec import load_hierarchy
 from wbc_controller.trajectory import CartesianTrajectory, TrajectoryPoint
 from wbc_controller.whole_body import ControllerConfig, WholeBodyController
@@ -58,17 +57,7 @@ class Run:
 def controller_config(**overrides) -> ControllerConfig:
     """The node's controller parameters (config/controller.yaml), with ``overrides``."""
     p = yaml.safe_load((ROOT / "config" / "controller.yaml").read_text())["wbc_controller"]["ros__parameters"]
-    config = ControllerConfig(
-        robot_yaml=ROBOT, admittance_mass=tuple(p["admittance_mass"]), admittance_damping=tuple(p["admittance_damping"]),
-        coupling_compensation=p["coupling_compensation"], joint_damping=p["joint_damping"],
-        friction_compensation=p["friction_compensation"],
-        torque_limit=dict(zip(p["torque_limit_joints"], p["torque_limit_values"])),
-        default_torque_limit=p["default_torque_limit"], max_base_speed=tuple(p["max_base_speed"]),
-        max_base_accel=tuple(p["max_base_accel"]), transition_time=p["transition_time"],
-        base_force_threshold=tuple(p["base_force_threshold"]), formulation=p["formulation"],
-        platform_singularity=p["platform_singularity"], platform_field=tuple(p["platform_field"]),
-        obstacles=load_environment(ROOT / p["environment_file"]))
-    return replace(config, **overrides)
+    return replace(ControllerConfig.from_parameters(p, lambda path: ROOT / path), **overrides)
 
 
 def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: float | None = None) -> Run:

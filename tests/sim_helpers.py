@@ -99,3 +99,12 @@ def start_controller(launch, graph, *params: str):
     proc = launch(entry_script("wbc_controller", "controller_node"), *args)
     graph.wait_for_node("/wbc_controller", timeout=40.0, process=proc)
     return proc
+
+
+def sim_broom_start() -> tuple[dict[str, float], list[tuple[str, str]]]:
+    """config/sim_broom.yaml's start: joint positions and the (side, tool) attachments, in the file's order."""
+    import yaml
+
+    params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
+    positions = {n: float(v) for n, _, v in (item.partition(":") for item in params["initial_positions"])}
+    return positions, [tuple(item.split(":")) for item in params["attach_tools"]]

@@ -109,25 +109,21 @@ def test_the_left_hands_broom_frame_is_the_head_where_sim_broom_yaml_grips_it(ro
     """config/sim_broom.yaml welds the left hand to the broom where it is; broom_left's grasp_tcp is the
     right hand's broom frame seen from the left grasp there, and its com the broom's centre of mass."""
     import mujoco
-    import yaml
     from justin_sim import SimConfig, Simulator
+    from sim_helpers import sim_broom_start
 
-    params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
+    positions, attachments = sim_broom_start()
     sim = Simulator(SimConfig(scene="scene"))
-    sim.set_configuration({n: float(v) for n, _, v in (i.partition(":") for i in params["initial_positions"])})
-    for item in params["attach_tools"]:
-        side, _, tool = item.partition(":")
+    sim.set_configuration(positions)
+    for side, tool in attachments:
         sim.attach_tool(tool, side)
     assert sim.attached == {"left": "broom", "right": "broom"}
 
-    def pose(site):
-        return sim.site_pose(site).matrix()
-
     tools = load_task(TASKS / "broom.yaml", robot).tools
-    T_head = pose("right_grasp") @ tools["broom"].T_grasp_tool
-    np.testing.assert_allclose(pose("left_grasp") @ tools["broom_left"].T_grasp_tool, T_head, atol=2e-5)
+    T_head = sim.site_pose("right_grasp").matrix() @ tools["broom"].T_grasp_tool
+    np.testing.assert_allclose(sim.site_pose("left_grasp").matrix() @ tools["broom_left"].T_grasp_tool, T_head, atol=2e-5)
     body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, "broom")
-    com = pose("left_grasp") @ np.r_[tools["broom_left"].com, 1.0]
+    com = sim.site_pose("left_grasp").matrix() @ np.r_[tools["broom_left"].com, 1.0]
     np.testing.assert_allclose(com[:3], sim.data.xipos[body], atol=2e-5)
     np.testing.assert_allclose(T_head[:3, 2], [0.0, 0.0, 1.0], atol=np.sin(np.radians(1.7)))  # z ~ the floor normal
 

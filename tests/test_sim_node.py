@@ -157,13 +157,12 @@ def test_initial_positions_set_the_start_pose_before_the_tools_attach(launch, gr
     """config/sim_broom.yaml: torso and arms start in the sweeping pose (joint states = the file's values), the broom
     is welded there to both hands (its head 12 cm above the floor, 1.17 m in front, 0.33 m to the right; both hands
     report it as their tool), and a bad entry ends the node naming it."""
-    import yaml
     from geometry_msgs.msg import PoseStamped
     from ros_graph import REPO_ROOT, entry_script
     from sensor_msgs.msg import JointState
+    from sim_helpers import sim_broom_start
 
-    params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
-    expected = {n: float(v) for n, _, v in (item.partition(":") for item in params["initial_positions"])}
+    expected, _ = sim_broom_start()
     states, tools, left = [], [], []
     graph.node.create_subscription(JointState, "/joint_states", states.append, 10)
     graph.node.create_subscription(PoseStamped, "/tool_poses/right", tools.append, 10)

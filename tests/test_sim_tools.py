@@ -63,12 +63,11 @@ def test_detach_releases_the_tool(sim):
 
 def _sim_broom_start(sim: Simulator) -> None:
     """config/sim_broom.yaml's start: torso and both arms in the sweeping pose, no tool yet."""
-    import yaml
-    from ros_graph import REPO_ROOT
+    from sim_helpers import sim_broom_start
 
-    params = yaml.safe_load((REPO_ROOT / "config" / "sim_broom.yaml").read_text())["/justin_sim"]["ros__parameters"]
-    sim.set_configuration({n: float(v) for n, _, v in (i.partition(":") for i in params["initial_positions"])})
-    assert params["attach_tools"] == ["right:broom", "left:broom"]
+    positions, attachments = sim_broom_start()
+    sim.set_configuration(positions)
+    assert attachments == [("right", "broom"), ("left", "broom")]
 
 
 def test_a_second_hand_is_welded_to_a_held_tool_where_it_is(sim):

@@ -43,7 +43,6 @@ from visualization_msgs.msg import Marker, MarkerArray
 from wbc_msgs.msg import CartesianTrajectory, HierarchyState, LevelStorage, StorageFunctions, TaskState
 from wbc_msgs.srv import SetHierarchy
 
-from .environment import load_environment
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
 from .model import ConfigError
 from .stop_signals import init_with_stop_event
@@ -135,30 +134,10 @@ class ControllerNode(Node):
         for name, (default, text) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(description=text, read_only=True))
         p = {name: self.get_parameter(name).value for name in PARAMETERS}
-        joints, values = [j for j in p["torque_limit_joints"] if j], list(p["torque_limit_values"])
-        if joints and len(joints) != len(values):
-            raise ConfigError("torque_limit_values", f"{len(values)} values for {len(joints)} torque_limit_joints")
         for key in ("control_period", "state_timeout"):
             if not float(p[key]) > 0.0:
                 raise ConfigError(key, f"must be > 0, got {p[key]!r}")
-        config = ControllerConfig(
-            robot_yaml=_resolve(p["robot_yaml"]),
-            admittance_mass=tuple(p["admittance_mass"]),
-            admittance_damping=tuple(p["admittance_damping"]),
-            coupling_compensation=bool(p["coupling_compensation"]),
-            joint_damping=float(p["joint_damping"]),
-            friction_compensation=bool(p["friction_compensation"]),
-            torque_limit=dict(zip(joints, (float(v) for v in values))),
-            default_torque_limit=float(p["default_torque_limit"]),
-            max_base_speed=tuple(p["max_base_speed"]),
-            max_base_accel=tuple(p["max_base_accel"]),
-            transition_time=float(p["transition_time"]),
-            base_force_threshold=tuple(float(v) for v in p["base_force_threshold"]),
-            formulation=str(p["formulation"]),
-            platform_singularity=bool(p["platform_singularity"]),
-            platform_field=tuple(float(v) for v in p["platform_field"]),
-            obstacles=load_environment(_resolve(p["environment_file"])) if p["environment_file"] else (),
-        )
+        config = ControllerConfig.from_parameters(p, _resolve)
         self.ctl = WholeBodyController(config, load_hierarchy(_resolve(p["hierarchy_file"])))
         self.dt = float(p["control_period"])
         self.state_timeout = float(p["state_timeout"])

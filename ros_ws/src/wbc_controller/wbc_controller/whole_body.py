@@ -35,7 +35,7 @@ import numpy as np
 import pinocchio as pin
 
 from .compliance import AdmittanceImpedanceController, AdmittanceParams, LevelInput, MultiLevelComplianceController
-from .environment import Obstacle
+from .environment import Obstacle, load_environment
 from .hierarchy import HierarchyLevel, TaskHierarchy
 from .hierarchy.transition import TimedTransition
 from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
@@ -121,6 +121,32 @@ class ControllerConfig:
     platform_singularity: bool = False
     platform_field: tuple[float, float] = (0.2, 2.0)
     obstacles: tuple[Obstacle, ...] = ()
+
+    @classmethod
+    def from_parameters(cls, p, resolve=Path) -> ControllerConfig:
+        """From the controller node's parameters (``config/controller.yaml``'s keys, a mapping);
+        ``resolve`` turns the file parameters into paths."""
+        joints, values = [j for j in p["torque_limit_joints"] if j], list(p["torque_limit_values"])
+        if joints and len(joints) != len(values):
+            raise ConfigError("torque_limit_values", f"{len(values)} values for {len(joints)} torque_limit_joints")
+        return cls(
+            robot_yaml=resolve(p["robot_yaml"]),
+            admittance_mass=tuple(p["admittance_mass"]),
+            admittance_damping=tuple(p["admittance_damping"]),
+            coupling_compensation=bool(p["coupling_compensation"]),
+            joint_damping=float(p["joint_damping"]),
+            friction_compensation=bool(p["friction_compensation"]),
+            torque_limit=dict(zip(joints, (float(v) for v in values))),
+            default_torque_limit=float(p["default_torque_limit"]),
+            max_base_speed=tuple(p["max_base_speed"]),
+            max_base_accel=tuple(p["max_base_accel"]),
+            transition_time=float(p["transition_time"]),
+            base_force_threshold=tuple(float(v) for v in p["base_force_threshold"]),
+            formulation=str(p["formulation"]),
+            platform_singularity=bool(p["platform_singularity"]),
+            platform_field=tuple(float(v) for v in p["platform_field"]),
+            obstacles=load_environment(resolve(p["environment_file"])) if p["environment_file"] else (),
+        )
 
     def __post_init__(self) -> None:
         if self.formulation not in FORMULATIONS:
