@@ -6,9 +6,11 @@ the window's over 0.5 s, and the MuJoCo scene with the wiper in the right hand. 
 the previous one's reference has stopped plus a settle time (the planner node waits for the storage
 to converge instead). Torques are computed once per 1 ms step and held over it.
 
-The variants switch off one mechanism each, to see what the force band owes to it: the base's motion
-(an infinite dead band before the admittance), the coupling compensation (5.14), the platform
-singularity shaping (Sec. 3.2). Table 7.1's claim: within 10 % of the +10 N limit once in contact.
+The variants change one thing each, to see what the force band owes to it: the base's motion (an
+infinite dead band before the admittance), the coupling compensation (5.14), the platform singularity
+shaping (Sec. 3.2), and the posture twice as stiff (20 Nm/rad, window.yaml has 10): its null-space
+reaction on the base then exceeds the base's dead band and the base creeps toward the pane while the
+arm wipes. Table 7.1's claim: within 10 % of the +10 N limit once in contact.
 
 Run: ``python examples/ch7_window_in_process.py`` -> a table (about 1 min per variant).
 """
@@ -30,20 +32,23 @@ from wbc_controller.whole_body import ControllerConfig, WholeBodyController
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "config" / "robots" / "justin.yaml"
 APPROACH_SETTLE = 1.5  # [s] after the approach's reference stopped
-VARIANTS = {  # name -> ControllerConfig overrides
-    "as configured": {},
-    "base never moving": {"base_force_threshold": (1e9, 1e9)},
-    "no coupling compensation": {"coupling_compensation": False},
-    "no platform shaping": {"platform_singularity": False},
+VARIANTS = {  # name -> (ControllerConfig overrides, posture stiffness [Nm/rad] or None for window.yaml's)
+    "as configured": ({}, None),
+    "base never moving": ({"base_force_threshold": (1e9, 1e9)}, None),
+    "no coupling compensation": ({"coupling_compensation": False}, None),
+    "no platform shaping": ({"platform_singularity": False}, None),
+    "posture 20 Nm/rad": ({}, 20.0),
 }
 
 
 @dataclass
 class Run:
-    """The execute phase: time from its start [s], pressing force [N] (the pane's reaction along -x_tool)."""
+    """The execute phase: time from its start [s], pressing force [N] (the pane's reaction along -x_tool),
+    base pose (x [m], y [m], yaw [rad]) per sample."""
 
     t: np.ndarray
     force: np.ndarray
+    base: np.ndarray
 
     def summary(self) -> dict[str, float]:
         f = self.force
@@ -51,7 +56,11 @@ class Run:
         band = (f > 9.0) & (f < 11.0)
         return {"in contact [%]": 100 * c.mean(), "within 9-11 N [%]": 100 * band[c].mean(),
                 "min [N]": f[c].min(), "max [N]": f[c].max(), "p5 [N]": np.percentile(f[c], 5),
-                "p95 [N]": np.percentile(f[c], 95)}
+                "p95 [N]": np.percentile(f[c], 95), "base travel [mm]": 1000 * self.base_travel()}
+
+    def base_travel(self) -> float:
+        """Largest distance of the base from where the execute phase began [m]."""
+        return float(np.linalg.norm(self.base[:, :2] - self.base[0, :2], axis=1).max())
 
 
 def controller_config(**overrides) -> ControllerConfig:
@@ -60,13 +69,23 @@ def controller_config(**overrides) -> ControllerConfig:
     return replace(ControllerConfig.from_parameters(p, lambda path: ROOT / path), **overrides)
 
 
-def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: float | None = None) -> Run:
+def with_posture_stiffness(task, stiffness: float):
+    """``task`` with its ``posture`` joint impedance at ``stiffness`` [Nm/rad]."""
+    levels = tuple(replace(lvl, tasks=tuple(replace(t, stiffness=(stiffness,)) if t.name == "posture" else t
+                                            for t in lvl.tasks)) for lvl in task.hierarchy.levels)
+    return replace(task, hierarchy=replace(task.hierarchy, levels=levels))
+
+
+def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: float | None = None,
+        posture_stiffness: float | None = None) -> Run:
     """Approach, contact and ``execute_time`` [s] of the execute phase (None: all of it)."""
     task = load_task(ROOT / "config" / "tasks" / "window.yaml", RobotInfo.from_yaml(ROBOT))
+    if posture_stiffness is not None:
+        task = with_posture_stiffness(task, posture_stiffness)
     sim = Simulator(SimConfig(scene="scene"))
     sim.attach_tool("wiper", "right")
     ctl = WholeBodyController(config, load_hierarchy(ROOT / "config" / "hierarchies" / "justin_default.yaml"))
-    t, force = [], []
+    t, force, base = [], [], []
 
     def step(n: int, record: bool = False) -> None:
         for _ in range(n):
@@ -80,6 +99,7 @@ def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: flo
             if record:
                 t.append(s.time)
                 force.append(-sim.tool_wrench("right").force[0])
+                base.append(s.base_pose)
 
     step(1000)
     ctl.set_hierarchy(task.hierarchy, sim.state(include_tools=False).time, 0.5)
@@ -93,7 +113,7 @@ def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: flo
                 for tk, p, q, v in zip(tr.times, tr.positions, tr.quaternions, tr.velocities)]))
         duration = plan.duration if phase != "execute" or execute_time is None else execute_time
         step(round((duration + settle) * 1000), record=phase == "execute")
-    return Run(np.array(t) - t[0], np.array(force))
+    return Run(np.array(t) - t[0], np.array(force), np.array(base, dtype=float))
 
 
 def main() -> None:
@@ -102,9 +122,9 @@ def main() -> None:
                         help="settle times after the contact phase [s]")
     args = parser.parse_args()
     rows = []
-    for name, overrides in VARIANTS.items():
+    for name, (overrides, posture) in VARIANTS.items():
         for settle in args.contact_settle:
-            r = run(controller_config(**overrides), settle)
+            r = run(controller_config(**overrides), settle, posture_stiffness=posture)
             rows.append((name, settle, r.summary()))
             print(f"{name}, contact settle {settle:.1f} s: done", flush=True)
     keys = list(rows[0][2])

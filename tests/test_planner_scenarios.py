@@ -64,9 +64,9 @@ class Scenario:
 def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph):
     """Table 7.1 window: force limit +10 N along tool x, reference 15 cm behind the pane (Sec. 7.3).
 
-    The issue's "contact force within 10 % of +10 N once in contact" is asserted for 99 % of the execute
-    samples, not all: where the blade breaks away from static friction into the first connector the
-    force can reach 11.3 N for ~30 ms (1 kHz demo recording, 2026-12-18)."""
+    The issue's "contact force within 10 % of +10 N once in contact" is asserted for every execute sample
+    (100 Hz). Until 2026-12-21 the force reached 11.2-11.3 N at the end of the first stroke: the posture's
+    null-space reaction pushed the base toward the pane (window.yaml's posture comment)."""
     sc = Scenario(launch, graph)
     result = sc.run(task_name="window")
     print(f"window: success={result.success} reason={result.reason!r} duration={result.duration:.1f} s")
@@ -83,15 +83,16 @@ def test_window_wiping_completes_in_contact_and_covers_the_strokes(launch, graph
     print(f"in contact {in_contact.mean() * 100:.0f} % of the execute samples; force within 10 % of 10 N "
           f"{within.mean() * 100:.1f} %; median in contact {np.median(f[in_contact]):.2f} N; "
           f"percentiles 5/95 {np.percentile(f[in_contact], 5):.2f}/{np.percentile(f[in_contact], 95):.2f} N")
-    # measured 2026-12-18 with the wiper's tracking feed-forward (Sec. 2.2.1), four runs: in contact 100 %,
-    # within 10 % of 10 N 99.5-100 %, p5/p95 9.52-9.61/10.41-10.42 N, min 8.96-9.37 N, max 11.24-11.28 N;
+    # measured 2026-12-21, posture 10 Nm/rad: in contact 100 %, within 10 % of 10 N 100 %, p5/p95 9.78/10.25 N,
+    # min 9.53 N, max 10.72 N. 2026-12-18 with the wiper's tracking feed-forward (Sec. 2.2.1), posture 20 Nm/rad,
+    # four runs: within 10 % of 10 N 99.5-100 %, p5/p95 9.52-9.61/10.41-10.42 N, min 8.96-9.37 N, max 11.24-11.28 N;
     # without it (joint friction compensated) 97 %, 9.28/10.70 N, 8.94/11.19 N; with the scene's default
     # contact the sliding blade was pushed off the glass: 92 % in contact, 58 % within, p95 15.6 N
     assert f.size > 50
     assert in_contact.mean() > 0.99
-    assert within.mean() > 0.99
+    assert within.all()
     p5, p95 = np.percentile(f[in_contact], [5, 95])
-    assert p5 > 9.3 and p95 < 10.7
+    assert p5 > 9.5 and p95 < 10.5
     assert 9.5 < np.median(f[in_contact]) < 10.5  # the commanded (saturated) force is +10 N
     tp = np.array([stamp_s(m.header.stamp) for m in sc.poses])
     p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in sc.poses])

@@ -42,8 +42,13 @@ hierarchy:                                   # wbc_controller hierarchy schema; 
            joints: [torso_1, torso_2, torso_3,
                     left_arm_1, left_arm_2, left_arm_3, left_arm_4, left_arm_5, left_arm_6, left_arm_7,
                     right_arm_1, right_arm_2, right_arm_3, right_arm_4, right_arm_5, right_arm_6, right_arm_7],
-           stiffness: [20.0], damping_ratio: [0.7]}
+           stiffness: [10.0], damping_ratio: [0.7]}   # soft: its null-space reaction on the base (below)
         - {name: end_stops, type: end_stops, stiffness: [100.0], parameters: {margin: 0.15}}
+      # The posture's projected torque pushes the base by the force that would hold the wiper still
+      # (wbc_controller README, "standing base"). As the strokes carry the arm 40 cm sideways, that
+      # reaction reached 25 N at 20 Nm/rad, over the base's 15 N dead band: the base crept toward the
+      # pane at 3 cm/s (6.3 cm over the first stroke) and the pressing force rose to 11.0-11.3 N. At
+      # 10 Nm/rad: 1.4 cm over the first stroke, 7 cm over all three, the force within 9.5-10.7 N.
 motion:
   wiper:
     surface: window_pane
