@@ -29,6 +29,10 @@ sys.path.insert(0, str(ROOT / "tests"))
 from ros_graph import NodeProcess, TestGraph, entry_script  # noqa: E402
 
 TOOLS = {"window": ["right:wiper"], "mug": ["right:sponge"], "broom": ["right:broom", "left:broom"]}  # held from the start
+# the contact force the analysis checks: Table 7.1's window limit, +10 N along the wiper's x (the frame
+# /tool_wrenches/right reports in), and the issue's 10 %. The mug's and the broom's limits are on axes of
+# their task frames, which the reported tool frames are not: their peaks are printed without a verdict.
+FORCE_CHECKS = {"window": ("x", 11.0)}
 # the simulator's start, loaded after config/sim.yaml (the broom task starts in a sweeping pose, not at home)
 SIM_START = {"broom": ROOT / "config" / "sim_broom.yaml"}
 
@@ -123,8 +127,10 @@ def main() -> int:
     if bag_line:
         bag = Path(bag_line[len("bag: "):].strip())
         print(f"\nanalysis of {bag}:\n", flush=True)
-        subprocess.run([sys.executable, str(entry_script("wbc_controller", "analyze_bag")), str(bag),
-                        "--force-limit", "10", "--json", str(bag / "summary.json")], check=False)
+        check = FORCE_CHECKS.get(args.task)
+        limit_args = ["--force-axis", check[0], "--force-limit", str(check[1])] if check else []
+        subprocess.run([sys.executable, str(entry_script("wbc_controller", "analyze_bag")), str(bag), *limit_args,
+                        "--json", str(bag / "summary.json")], check=False)
         if frames.is_dir():
             frames = Path(shutil.move(frames, bag / "frames"))
     if args.render:

@@ -92,6 +92,7 @@ def write_scenario(bag: Path) -> None:
         ws = WrenchStamped()
         ws.header.stamp = stamp
         ws.wrench.force.x = 12.0 if k == 300 else 3.0
+        ws.wrench.force.y = -9.0 if k == 400 else 0.0  # |F| = 9.49 N there
         put("/tool_wrenches/right", ws, t)
         if k % 50 == 0:
             level = DiagnosticStatus.ERROR if k in (100, 150) else (DiagnosticStatus.WARN if k == 200 else DiagnosticStatus.OK)
@@ -143,9 +144,28 @@ def test_analysis_reports_the_scenario_numbers(tmp_path):
     assert s["cycle_time_ms"]["p99"] == pytest.approx(0.4, abs=1e-6)
     assert s["diagnostics"]["errors"] == 2 and s["diagnostics"]["warnings"] == 1
     assert s["diagnostics"]["error_messages"] == ["wbc_controller: stale state: holding"]
-    assert "EXCEEDED" in out.stdout and "NO (+" in out.stdout
+    assert "contact force peak /tool_wrenches/right: 12.000 N (limit 10 N: EXCEEDED)" in out.stdout and "NO (+" in out.stdout
     for png in ("storage.png", "activations.png", "tcp_error_force.png", "base.png"):
         assert (bag / "plots" / png).stat().st_size > 10_000, png
+
+
+def test_the_contact_force_peak_of_one_axis_is_checked_against_the_limit(tmp_path):
+    """``--force-axis y``: the peak of |F_y| (9 N at one sample), not of |F| (12 N where F_x peaks)."""
+    from wbc_controller.analysis import read_run, summarize
+
+    bag = tmp_path / "scenario"
+    write_scenario(bag)
+    run = read_run(bag)
+    s = summarize(run, force_limit=10.0, force_axis="y")
+    assert s.contact_force_peak["/tool_wrenches/right"] == pytest.approx(9.0)
+    assert s.contact_force_limit_ok["/tool_wrenches/right"] is True
+    assert summarize(run, force_limit=10.0).contact_force_peak["/tool_wrenches/right"] == pytest.approx(12.0)
+    with pytest.raises(ValueError, match="force_axis must be one of"):
+        summarize(run, force_axis="pressing")
+    out = subprocess.run([sys.executable, str(entry_script("wbc_controller", "analyze_bag")), str(bag), "--no-plots",
+                          "--force-axis", "x", "--force-limit", "12.5"], capture_output=True, text=True, timeout=90)
+    assert out.returncode == 0, out.stderr
+    assert "contact force peak /tool_wrenches/right: 12.000 N along x (limit 12.5 N: ok)" in out.stdout
 
 
 def test_analysis_reindexes_a_cut_off_bag_and_rejects_a_non_bag(tmp_path):

@@ -54,6 +54,14 @@ def test_window_phases_follow_the_pane(window):
     contact = plan_phase(window, "contact", {}).trajectories["wiper"]
     np.testing.assert_allclose(contact.tool_positions[-1], [x_pane + 0.15, 0.05, 1.5], atol=1e-9)
     assert contact.duration == pytest.approx((0.08 + 0.15) / 0.05, abs=1e-9)
+    # the reference comes to rest at the pane after 0.08 m / 0.05 m/s (the blade touches it slowly), then
+    # goes on behind it: one profile through the pane hit it at 0.09 m/s (19.5 N for a few ms)
+    at_pane = np.flatnonzero(np.isclose(contact.times, 0.08 / 0.05, atol=1e-9))
+    assert at_pane.size == 1
+    np.testing.assert_allclose(contact.tool_positions[at_pane[0]], [x_pane, 0.05, 1.5], atol=1e-9)
+    np.testing.assert_allclose(contact.velocities[at_pane[0]], 0.0, atol=1e-3)  # differentiated samples
+    assert np.all(np.diff(contact.tool_positions[:, 0]) >= 0.0)  # always toward the pane
+    assert np.abs(contact.velocities[:, 0]).max() < 1.9 * 0.05
     execute = plan_phase(window, "execute", {}).trajectories["wiper"]
     np.testing.assert_allclose(execute.tool_positions[:, 0], x_pane + 0.15, atol=1e-12)
     # the strokes' endpoints are visited: three horizontal passes at z = 1.5, 1.3, 1.1

@@ -5,8 +5,9 @@ A task executes in four phases, each sent to the controller as one trajectory pe
 - ``approach``: from the current pose through the via points of the chosen approach alternative to
   the pre-contact pose, ``standoff`` in front of the surface above the first stroke point; the
   orientation turns along the geodesic to the stroke orientation;
-- ``contact``: along the surface normal to ``depth`` behind the surface (the deliberate reference
-  offset of Sec. 7.3: with a force-limited stiffness the tool then presses with the limit force);
+- ``contact``: along the surface normal, to rest at the surface, then to ``depth`` behind it (the
+  deliberate reference offset of Sec. 7.3: with a force-limited stiffness the tool then presses with
+  the limit force);
 - ``execute``: the strokes, at depth, joined by straight connectors at depth;
 - ``retreat``: back along the normal to the standoff.
 
@@ -21,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, replace
+from itertools import pairwise
 
 import numpy as np
 
@@ -149,9 +151,18 @@ class StrokePlanner:
     def contact(self) -> ToolPath:
         m = self.motion
         first = m.strokes[0].points[0]
-        a, b = self.surface_point(first, -m.standoff), self.surface_point(first, m.depth)
-        R = self.R_world_tool
-        return _segments_to_path([a, b], [R, R], [max(MIN_SEGMENT_TIME, (m.standoff + m.depth) / m.contact_speed)])
+        # two profiles: the reference comes to rest at the surface (the tool touches it slowly), then
+        # goes on to depth (the force builds up with the spring); one profile through the surface hit
+        # the window at its peak speed (1.8 contact_speed): 19.5 N for a few ms on the 10 N limit
+        depths = [-m.standoff]  # along the normal, into the surface [m]
+        for d in (0.0, m.depth):
+            if d > depths[-1]:
+                depths.append(d)
+        if len(depths) == 1:  # no standoff, no depth: one segment that stays at the surface
+            depths.append(0.0)
+        pts = [self.surface_point(first, d) for d in depths]
+        durations = [max(MIN_SEGMENT_TIME, (d1 - d0) / m.contact_speed) for d0, d1 in pairwise(depths)]
+        return _segments_to_path(pts, [self.R_world_tool] * len(pts), durations)
 
     def execute(self) -> ToolPath:
         m = self.motion

@@ -1,6 +1,6 @@
 """analyze_bag: the summary table, JSON and PNG plots of a recorded run.
 
-    analyze_bag bags/20261213_101500_window_demo [--json out.json] [--plots DIR] [--force-limit 10]
+    analyze_bag bags/20261213_101500_window_demo [--json out.json] [--plots DIR] [--force-limit 10 [--force-axis x]]
 
 A bag whose recorder was killed is reindexed first. Exit code 1 if the bag cannot be read.
 """
@@ -37,6 +37,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--fraction", type=float, default=0.01, help="storage convergence threshold [-]")
     parser.add_argument("--tolerance", type=float, default=1e-6, help="allowed storage rise [J]")
     parser.add_argument("--force-limit", type=float, help="contact-force limit to check the peaks against [N]")
+    parser.add_argument("--force-axis", choices=["norm", "x", "y", "z"], default="norm",
+                        help="peaks of the force's norm or of one component, in the frame the wrench topic reports in")
     args = parser.parse_args(argv)
     if not (args.bag / "metadata.yaml").is_file() or not list(args.bag.glob("*.mcap")):
         print(f"analyze_bag: {args.bag} is not a rosbag2 directory (metadata.yaml and a .mcap file)", file=sys.stderr)
@@ -44,7 +46,8 @@ def main(argv: list[str] | None = None) -> int:
     if not _readable(args.bag):
         print(f"analyze_bag: {args.bag} was not closed properly; reindexing: {reindex(args.bag)} messages kept")
     run = read_run(args.bag)
-    summary = summarize(run, fraction=args.fraction, tolerance=args.tolerance, force_limit=args.force_limit)
+    summary = summarize(run, fraction=args.fraction, tolerance=args.tolerance, force_limit=args.force_limit,
+                        force_axis=args.force_axis)
     print(format_summary(summary))
     if args.json:
         args.json.write_text(json.dumps(summary.to_dict(), indent=2))

@@ -17,6 +17,8 @@ import numpy as np
 
 from .series import RunSeries
 
+FORCE_AXES = {"norm": None, "x": 0, "y": 1, "z": 2}  # --force-axis -> column of the (n, 6) wrench samples
+
 
 @dataclass(frozen=True)
 class StorageSummary:
@@ -42,8 +44,10 @@ class RunSummary:
     duration: float  # [s]
     storage: tuple[StorageSummary, ...] = ()
     task_errors: dict[str, dict[str, float]] = field(default_factory=dict)
-    contact_force_peak: dict[str, float] = field(default_factory=dict)  # topic -> peak |F| [N]
+    contact_force_peak: dict[str, float] = field(default_factory=dict)  # topic -> peak |F| (or |F_axis|) [N]
     contact_force_limit_ok: dict[str, bool] = field(default_factory=dict)
+    contact_force_axis: str = "norm"  # what the peaks are of: the force's norm or one component (x, y, z)
+    contact_force_limit: float | None = None  # [N] the peaks were checked against
     activations: tuple[ActivationSummary, ...] = ()
     base_speed_peak: float | None = None  # [m/s]
     base_yaw_rate_peak: float | None = None  # [rad/s]
@@ -85,6 +89,7 @@ def summarize(
     tolerance: float = 1e-6,
     activation_threshold: float = 1e-6,
     force_limit: float | None = None,
+    force_axis: str = "norm",
 ) -> RunSummary:
     """Compute the :class:`RunSummary` of a run.
 
@@ -93,6 +98,8 @@ def summarize(
         tolerance: allowed rise of a storage function once the higher levels converged [J].
         activation_threshold: activation above which a unilateral task counts as active [-].
         force_limit: contact-force limit [N] the peaks are checked against, if given.
+        force_axis: ``norm`` (peaks of |F|) or ``x``, ``y``, ``z`` (peaks of |F_x| ... in the frame the
+            wrench topic reports in, e.g. a tool frame whose x is the pressing direction).
     """
     ends = [ts[-1] for ts, _ in run.storage.values() if len(ts)]
     ends += [ts[-1] for ts, _ in run.activation.values() if len(ts)]
@@ -124,7 +131,11 @@ def summarize(
                 "max": float(np.max(e)), "final": float(e[-1]),
             }
 
-    peaks = {topic: float(np.max(np.linalg.norm(w[:, :3], axis=1))) for topic, (_, w) in run.wrench.items()}
+    if force_axis not in FORCE_AXES:
+        raise ValueError(f"force_axis must be one of {sorted(FORCE_AXES)}, got {force_axis!r}")
+    axis = FORCE_AXES[force_axis]
+    peaks = {topic: float(np.max(np.linalg.norm(w[:, :3], axis=1) if axis is None else np.abs(w[:, axis])))
+             for topic, (_, w) in run.wrench.items()}
     limit_ok = {topic: peak <= force_limit for topic, peak in peaks.items()} if force_limit is not None else {}
 
     activations = []
@@ -142,6 +153,8 @@ def summarize(
         task_errors=task_errors,
         contact_force_peak=peaks,
         contact_force_limit_ok=limit_ok,
+        contact_force_axis=force_axis,
+        contact_force_limit=force_limit,
         activations=tuple(activations),
         counts=dict(run.counts),
     )
@@ -198,7 +211,9 @@ def format_summary(s: RunSummary) -> str:
                      f"final {e['final']:.4g}")
     for topic, peak in s.contact_force_peak.items():
         ok = s.contact_force_limit_ok.get(topic)
-        lines.append(f"contact force peak {topic}: {peak:.3f} N" + ("" if ok is None else f" (limit {'ok' if ok else 'EXCEEDED'})"))
+        along = "" if s.contact_force_axis == "norm" else f" along {s.contact_force_axis}"
+        lines.append(f"contact force peak {topic}: {peak:.3f} N{along}"
+                     + ("" if ok is None else f" (limit {s.contact_force_limit:g} N: {'ok' if ok else 'EXCEEDED'})"))
     for a in s.activations:
         lengths = ", ".join(f"{x:.3f}" for x in a.lengths) or "-"
         lines.append(f"activations {a.task}: {a.count} (lengths [s]: {lengths}); max torque ratio {a.max_ratio:.3f}")
