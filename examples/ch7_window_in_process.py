@@ -24,20 +24,20 @@ from pathlib import Path
 import numpy as np
 import yaml
 from justin_sim import SimConfig, Simulator
-from task_planner import RobotInfo, load_task, plan_phase
-from wbc_controller.hierarchy_spec import load_hierarchy
+from task_planner import RobotInfo, load_task, plan_phase, relaxed_hierarchy
+from wbc_controller.hierarchy_spec import load_hierarchy, spec_from_mapping
 from wbc_controller.trajectory import CartesianTrajectory, TrajectoryPoint
 from wbc_controller.whole_body import ControllerConfig, WholeBodyController
 
 ROOT = Path(__file__).resolve().parents[1]
 ROBOT = ROOT / "config" / "robots" / "justin.yaml"
 APPROACH_SETTLE = 1.5  # [s] after the approach's reference stopped
-VARIANTS = {  # name -> (ControllerConfig overrides, posture stiffness [Nm/rad] or None for window.yaml's)
-    "as configured": ({}, None),
-    "base never moving": ({"base_force_threshold": (1e9, 1e9)}, None),
-    "no coupling compensation": ({"coupling_compensation": False}, None),
-    "no platform shaping": ({"platform_singularity": False}, None),
-    "posture 20 Nm/rad": ({}, 20.0),
+VARIANTS = {  # name -> (ControllerConfig overrides, factor on window.yaml's posture stiffness)
+    "as configured": ({}, 1.0),
+    "base never moving": ({"base_force_threshold": (1e9, 1e9)}, 1.0),
+    "no coupling compensation": ({"coupling_compensation": False}, 1.0),
+    "no platform shaping": ({"platform_singularity": False}, 1.0),
+    "posture 20 Nm/rad": ({}, 2.0),
 }
 
 
@@ -69,19 +69,13 @@ def controller_config(**overrides) -> ControllerConfig:
     return replace(ControllerConfig.from_parameters(p, lambda path: ROOT / path), **overrides)
 
 
-def with_posture_stiffness(task, stiffness: float):
-    """``task`` with its ``posture`` joint impedance at ``stiffness`` [Nm/rad]."""
-    levels = tuple(replace(lvl, tasks=tuple(replace(t, stiffness=(stiffness,)) if t.name == "posture" else t
-                                            for t in lvl.tasks)) for lvl in task.hierarchy.levels)
-    return replace(task, hierarchy=replace(task.hierarchy, levels=levels))
-
-
 def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: float | None = None,
-        posture_stiffness: float | None = None) -> Run:
-    """Approach, contact and ``execute_time`` [s] of the execute phase (None: all of it)."""
+        posture_factor: float = 1.0) -> Run:
+    """Approach, contact and ``execute_time`` [s] of the execute phase (None: all of it), with the posture's
+    stiffness scaled by ``posture_factor`` (the planner's ``relaxed_hierarchy``)."""
     task = load_task(ROOT / "config" / "tasks" / "window.yaml", RobotInfo.from_yaml(ROBOT))
-    if posture_stiffness is not None:
-        task = with_posture_stiffness(task, posture_stiffness)
+    hierarchy = task.hierarchy if posture_factor == 1.0 else spec_from_mapping(
+        relaxed_hierarchy(task.hierarchy_mapping, "posture", posture_factor))
     sim = Simulator(SimConfig(scene="scene"))
     sim.attach_tool("wiper", "right")
     ctl = WholeBodyController(config, load_hierarchy(ROOT / "config" / "hierarchies" / "justin_default.yaml"))
@@ -102,7 +96,7 @@ def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: flo
                 base.append(s.base_pose)
 
     step(1000)
-    ctl.set_hierarchy(task.hierarchy, sim.state(include_tools=False).time, 0.5)
+    ctl.set_hierarchy(hierarchy, sim.state(include_tools=False).time, 0.5)
     step(1000)
     for phase, settle in (("approach", APPROACH_SETTLE), ("contact", contact_settle), ("execute", 0.0)):
         plan = plan_phase(task, phase, {"wiper": sim.tool_pose("right").matrix()})
@@ -124,7 +118,7 @@ def main() -> None:
     rows = []
     for name, (overrides, posture) in VARIANTS.items():
         for settle in args.contact_settle:
-            r = run(controller_config(**overrides), settle, posture_stiffness=posture)
+            r = run(controller_config(**overrides), settle, posture_factor=posture)
             rows.append((name, settle, r.summary()))
             print(f"{name}, contact settle {settle:.1f} s: done", flush=True)
     keys = list(rows[0][2])

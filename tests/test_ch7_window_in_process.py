@@ -24,7 +24,7 @@ def runs():
     for name in ("as configured", "posture 20 Nm/rad"):
         overrides, posture = exp.VARIANTS[name]
         out[name] = exp.run(exp.controller_config(**overrides), contact_settle=0.2, execute_time=3.6,
-                            posture_stiffness=posture)
+                            posture_factor=posture)
     return out
 
 
