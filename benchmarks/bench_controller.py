@@ -28,26 +28,39 @@ def _stats(us: list[float]) -> str:
     return f"{np.percentile(a, 50):>10.0f} {np.percentile(a, 99):>10.0f}"
 
 
-def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[str, list[float]]]:
-    """Time the parts of WholeBodyController.compute on states of a simulated step response."""
-    import pinocchio as pin
-    from justin_sim import SimConfig, Simulator
+def _controller(hierarchy: str, formulation: str):
     from wbc_controller.hierarchy_spec import load_hierarchy
     from wbc_controller.whole_body import ControllerConfig, WholeBodyController
 
-    ctl = WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml",
-                                               formulation=formulation), load_hierarchy(ROOT / hierarchy))
+    return WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml",
+                                                formulation=formulation), load_hierarchy(ROOT / hierarchy))
+
+
+def _step_target(ctl) -> None:
+    """The step response's target: the right TCP 0.1 m forward."""
+    import pinocchio as pin
+
+    task = ctl.cartesian_tasks()["right_tcp"]
+    task.set_target(pin.SE3(task.target.rotation, task.target.translation + np.array([0.1, 0.0, 0.0])))
+
+
+def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[str, list[float]]]:
+    """Time the parts of WholeBodyController.compute on states of a simulated step response."""
+    from justin_sim import SimConfig, Simulator
+
+    ctl = _controller(hierarchy, formulation)
     sim = Simulator(SimConfig(scene="empty"))
     parts: dict[str, list[float]] = {"robot state (M, g, M^-1, kinematics)": [], "tasks + hierarchy": [],
                                      "admittance + limits": [], "whole cycle": [],
                                      "whole cycle with storages and reports (every 10th)": []}
+    states = []
     for k in range(cycles + 50):
         if k == 50:
-            task = ctl.cartesian_tasks()["right_tcp"]
-            task.set_target(pin.SE3(task.target.rotation, task.target.translation + np.array([0.1, 0.0, 0.0])))
+            _step_target(ctl)
         s = sim.state(include_tools=False)
         y, y_dot = ctl.generalized(dict(zip(s.joint_names, s.position)), dict(zip(s.joint_names, s.velocity)),
                                    tuple(s.base_pose), tuple(s.base_twist))
+        states.append((y, y_dot, s.time))
         t0 = time.perf_counter()
         state = ctl.robot.state(y, y_dot)
         t1 = time.perf_counter()
@@ -71,17 +84,42 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
                 parts["tasks + hierarchy"].append((t2 - t1) * 1e6)
                 parts["admittance + limits"].append(max(0.0, whole - (t2 - t0) * 1e6))
             parts["whole cycle"].append(whole)
-    return [(name, us) for name, us in parts.items() if us]
+    rows = [(name, us) for name, us in parts.items() if us]
+    if formulation == "projector_stack":
+        for gap in (0.0, 0.003):
+            rows.append((f"whole cycle, same states replayed, {gap * 1e3:.0f} ms sleep between cycles",
+                         _replay(_controller(hierarchy, formulation), states, gap)))
+    return rows
+
+
+def _replay(ctl, states, gap: float) -> list[float]:
+    """compute() on recorded states, nothing else run in between but a sleep of ``gap`` [s]: on this
+    VM a cycle after an idle gap costs ~2.5x one that follows the previous at once."""
+    us = []
+    for k, (y, y_dot, t) in enumerate(states):
+        if k == 50:
+            _step_target(ctl)
+        t0 = time.perf_counter()
+        ctl.compute(y, y_dot, t, 0.001, report=False)
+        t1 = time.perf_counter()
+        if k >= 50:
+            us.append((t1 - t0) * 1e6)
+        if gap:
+            time.sleep(gap)
+    return us
 
 
 def closed_loop(seconds: float) -> dict[str, float]:
-    """Sim (lockstep) + controller as two processes: steps per second and state-to-command latency."""
+    """Sim (lockstep) + controller as two processes: steps per second, state-to-command latency,
+    and the controller's cycle as the node measures it (its /diagnostics, last 1000 cycles)."""
+    from diagnostic_msgs.msg import DiagnosticArray
     from sensor_msgs.msg import JointState
 
     isolate_dds()
     graph = TestGraph("bench_controller")
     state_t: dict[float, float] = {}
     latency: list[float] = []
+    diag: dict[str, str] = {}
 
     def on_state(msg):
         state_t.setdefault(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, time.monotonic())
@@ -91,7 +129,13 @@ def closed_loop(seconds: float) -> dict[str, float]:
         if t in state_t:
             latency.append((time.monotonic() - state_t[t]) * 1e3)
 
+    def on_diag(msg):
+        for st in msg.status:
+            if st.name == "wbc_controller":
+                diag.update({kv.key: kv.value for kv in st.values})
+
     graph.node.create_subscription(JointState, "/joint_states", on_state, 100)
+    graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
     graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
     with tempfile.TemporaryDirectory() as tmp:
         ctl = NodeProcess(entry_script("wbc_controller", "controller_node"),
@@ -106,12 +150,15 @@ def closed_loop(seconds: float) -> dict[str, float]:
             n0, t0 = len(state_t), time.monotonic()
             graph.spin_for(seconds)
             rate = (len(state_t) - n0) / (time.monotonic() - t0)
+            diag.clear()
+            graph.spin_until(lambda: "cycle_time_p99_ms" in diag, 5.0, "the controller's diagnostics")
         finally:
             sim.stop()
             ctl.stop()
     graph.close()
     lat = np.array(latency[100:])
-    return {"rate": rate, "p50": float(np.percentile(lat, 50)), "p99": float(np.percentile(lat, 99))}
+    return {"rate": rate, "p50": float(np.percentile(lat, 50)), "p99": float(np.percentile(lat, 99)),
+            "cycle_p50": 1e3 * float(diag["cycle_time_median_ms"]), "cycle_p99": 1e3 * float(diag["cycle_time_p99_ms"])}
 
 
 def main() -> None:
@@ -131,6 +178,8 @@ def main() -> None:
     loop = closed_loop(args.seconds)
     print(f"{'closed loop, sim + controller nodes in lockstep: steps/s':<75} {loop['rate']:>10.0f}")
     print(f"{'state-to-command latency [ms] (median, p99)':<75} {loop['p50']:>10.2f} {loop['p99']:>10.2f}")
+    print(f"{'Fig. 6.3 cycle in the node, lockstep, last 1000 cycles [us] (median, p99)':<75} "
+          f"{loop['cycle_p50']:>10.0f} {loop['cycle_p99']:>10.0f}")
 
 
 if __name__ == "__main__":

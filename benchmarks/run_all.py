@@ -57,6 +57,8 @@ ROWS = [
     ("bench_controller.py", r"steps/s\s+(\S+)", "closed loop sim + controller, lockstep", "steps/s", "1000"),
     ("bench_controller.py", r"latency \[ms\] \(median, p99\)\s+(\S+)", "state-to-command latency (median)", "ms", ""),
     ("bench_controller.py", r"latency \[ms\] \(median, p99\)\s+\S+\s+(\S+)", "state-to-command latency (p99)", "ms", ""),
+    ("bench_controller.py", r"cycle in the node, lockstep.*?\s+(\S+)\s+\S+$", "Fig. 6.3 cycle in the node, lockstep (median)", "us", ""),
+    ("bench_controller.py", r"cycle in the node, lockstep.*?\s+\S+\s+(\S+)$", "Fig. 6.3 cycle in the node, lockstep (p99)", "us", ""),
     ("bench_recorder.py", r"recorder CPU \[% of one core\]\s+(\S+)",
      "recorder CPU, stack topic set at 1 kHz", "% core", "< 10"),
     ("bench_recorder.py", r"messages dropped.*?\s+(\d+)$", "recorder drops", "messages", "0"),

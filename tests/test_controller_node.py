@@ -19,6 +19,7 @@ def lockstep_sim(launch, graph):
 
 def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
     """Sec. 6.2 experiment #1: Delta x = 0.2 m, k_tra = 500 N/m (config/hierarchies/justin_default.yaml)."""
+    from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import PointStamped, PoseStamped
     from visualization_msgs.msg import Marker, MarkerArray
     from wbc_msgs.msg import CartesianTrajectory, CartesianTrajectoryPoint
@@ -32,6 +33,9 @@ def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
     icrs: list = []
     graph.node.create_subscription(MarkerArray, "/wbc/collision_markers", markers.append, 10)
     graph.node.create_subscription(PointStamped, "/wbc/icr", icrs.append, 100)
+    diag: dict[str, str] = {}
+    graph.node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diag.update(
+        {kv.key: kv.value for st in m.status if st.name == "wbc_controller" for kv in st.values}), 10)
     start_controller(launch, graph)
     lockstep_sim(launch, graph)
     graph.spin_until(lambda: len(truth) > 100 and commanded, 60.0, "0.5 s of closed-loop lockstep")
@@ -65,6 +69,11 @@ def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
     assert set(boxes) == {"table", "window"} and boxes["table"].type == Marker.CUBE
     assert (boxes["table"].scale.x, boxes["table"].scale.y, boxes["table"].pose.position.y) == (0.8, 0.6, -1.05)
     assert icrs and all(math.isfinite(m.point.x) and math.isfinite(m.point.y) for m in icrs)  # the base moved
+    # the node's own cycle statistics (last 1000 cycles): ordered, and the last cycle within them
+    cyc = {k: float(diag[f"cycle_time_{k}_ms"]) for k in ("median", "p99", "max")}
+    print(f"controller cycle in the node: {cyc} ms over {diag['cycles']} cycles")
+    assert int(diag["cycles"]) > 1000 and 0.0 < cyc["median"] <= cyc["p99"] <= cyc["max"] < 1e3
+    assert 0.0 < float(diag["cycle_time_ms"]) <= cyc["max"]
 
 
 def test_watchdog_holds_within_timeout_and_resumes(launch, graph):

@@ -43,6 +43,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from wbc_msgs.msg import CartesianTrajectory, HierarchyState, LevelStorage, StorageFunctions, TaskState
 from wbc_msgs.srv import SetHierarchy
 
+from .cycle_times import CycleTimes
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
 from .model import ConfigError
 from .stop_signals import init_with_stop_event
@@ -156,6 +157,7 @@ class ControllerNode(Node):
         self._estop = False
         self._cycles = 0
         self._cycle_time = 0.0
+        self._cycle_times = CycleTimes()  # every cycle's compute, for /diagnostics
         self._counts = {"cycles": 0, "holds": 0, "non_finite": 0, "rejected_hierarchies": 0,
                         "rejected_trajectories": 0, "malformed_states": 0, "saturated_torques": 0}
         self._last_rejection = ""
@@ -226,6 +228,7 @@ class ControllerNode(Node):
             self._send_hold(js.header.stamp, y, y_dot)
             return
         self._cycle_time = time.perf_counter() - start
+        self._cycle_times.add(self._cycle_time)
         self._counts["cycles"] += 1
         self._counts["saturated_torques"] += out.saturated
         self._send(js.header.stamp, out.torques, out.base_twist)
@@ -352,6 +355,8 @@ class ControllerNode(Node):
         elif self._last_rejection:
             level, message = DiagnosticStatus.WARN, f"last rejection: {self._last_rejection}"
         values = {**self._counts, "hierarchy": self.ctl.spec.name, "cycle_time_ms": f"{self._cycle_time * 1e3:.3f}"}
+        # over the last 1000 cycles, publishing ones included (cycle_time_ms and HierarchyState's are the last)
+        values.update({f"cycle_time_{k}_ms": f"{v * 1e3:.3f}" for k, v in self._cycle_times.summary().items()})
         diag = DiagnosticArray(status=[DiagnosticStatus(
             level=level, name="wbc_controller", hardware_id="wbc_controller", message=message,
             values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])])

@@ -226,7 +226,8 @@ def format_summary(s: RunSummary) -> str:
     if s.latency_ms:
         lines.append("state-to-command latency: " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.latency_ms.items()))
     if s.cycle_time_ms:
-        lines.append("controller cycle: " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.cycle_time_ms.items()))
+        # /hierarchy_state carries the cycles that publish (storages and reports included): the dearer ones
+        lines.append("controller cycle (publishing cycles): " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.cycle_time_ms.items()))
     d = s.diagnostics
     lines.append(f"diagnostics: {d.get('messages', 0)} statuses, {d.get('warnings', 0)} warnings, {d.get('errors', 0)} errors")
     lines.extend(f"  ERROR {m}" for m in d.get("error_messages", []))

@@ -190,8 +190,6 @@ def diag_pair_readonly(a, b) -> tuple[np.ndarray, np.ndarray]:
     return KD[0], KD[1]
 
 
-
-
 def row_mobility(J: np.ndarray, M_inv: np.ndarray) -> np.ndarray:
     """(m,) J_i M^-1 J_i^T of every row of J (the inverse reflected masses, (3.20))."""
     return (J.dot(M_inv) * J).sum(axis=1)
