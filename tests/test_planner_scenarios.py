@@ -202,7 +202,8 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
     print(f"base: {travel * 100:.1f} cm from where the strokes began")
     # measured 2026-12-21, two hands, 44 cm strokes at 0.1 m/s (the scene's broom-floor pair), demo and long
     # test: in contact 99.6-100 % of the samples, floor force median 9.8-9.9 N, p95 10.8-11.1 N, head z
-    # 0.021..0.025 m (0.022 m = resting on its edge); the base moved 10-16 cm. The excursions are the head's static friction
+    # 0.021..0.026 m (broom_tcp, 0.022 m above the floor = the head resting on its edge); the base moved 10-16 cm
+    # (with the frame on the edge: 100 %, 9.8 N, p95 11.0 N, 10.2 cm). The excursions are the head's static friction
     # giving way where a stroke or a connector starts. 18 cm strokes in front (no base motion): 99 %, p95 12.1 N;
     # one hand (2026-12-18): 100 %, p95 10.9 N; two hands without the tracking feed-forward: p5/p95 4.5/13.1 N
     assert in_contact.mean() > 0.98
@@ -210,6 +211,6 @@ def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):
     assert head[:, 2].max() < 0.05
     assert head[:, 0].max() - head[:, 0].min() > 0.38  # strokes of 44 cm commanded (6.7 deg left of world x)
     assert head[:, 1].max() - head[:, 1].min() > 0.15  # three lanes 8 cm apart, 0.21 m wide with the strokes' yaw
-    assert head[:, 2].min() < 0.03  # the head reaches the floor (the tool frame is its bottom face)
+    assert head[:, 2].min() < 0.03  # the head reaches the floor (the sim's broom_tcp, 2.46 cm above the lower edge)
     assert 9.0 < np.median(f_up[in_contact]) < 10.5  # pressing at the -10 N limit (2 x 5 N)
     assert np.percentile(f_up[in_contact], 95) < 12.0  # not chattering

@@ -81,8 +81,9 @@ def test_a_follower_offset_in_the_leaders_grasp_frame_moves_with_its_tool_frame(
 def test_tool_transforms_match_the_simulator(robot):
     """grasp_tcp of the YAML = justin_sim's transform_grasp_tcp (sponge, wiper); the broom's Table 7.1
     frame is the sim's broom_tcp turned by -35 deg about its y axis (the head's long axis): with the stick
-    55 deg from the vertical its z axis (pressing limit -10 N) is the floor normal; the tool masses and
-    centres of mass are the sim's (the broom's shared by its two hands)."""
+    55 deg from the vertical its z axis (pressing limit -10 N) is the floor normal, and its origin is on
+    the head's lowest edge; the tool masses and centres of mass are the sim's (the broom's shared by its
+    two hands)."""
     import mujoco
     from justin_sim import SimConfig, Simulator
 
@@ -92,8 +93,19 @@ def test_tool_transforms_match_the_simulator(robot):
         np.testing.assert_allclose(T, sim.transform_grasp_tcp(tool), atol=1e-7)
     T_sim = sim.transform_grasp_tcp("broom")
     T = load_task(TASKS / "broom.yaml", robot).tools["broom"].T_grasp_tool
-    np.testing.assert_allclose(T[:3, 3], T_sim[:3, 3], atol=1e-9)
     np.testing.assert_allclose(T[:3, :3], T_sim[:3, :3] @ rot_y(np.radians(-35.0)), atol=1e-9)
+    # its origin: the middle of the head's lower edge, on which the inclined head rests (broom.yaml)
+    head = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_GEOM, "broom_head")
+    assert sim.model.geom_bodyid[head] == mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, "broom")
+    np.testing.assert_allclose(sim.model.geom_quat[head], [1, 0, 0, 0])  # box axes = the grasp frame's
+    corners = sim.model.geom_pos[head] + sim.model.geom_size[head] * np.array(
+        [[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)])
+    in_tool = (corners - T[:3, 3]) @ T[:3, :3]  # corners in the tool frame
+    lowest = np.argsort(in_tool[:, 2])
+    edge = in_tool[lowest[:2]]
+    np.testing.assert_allclose(edge[np.argsort(edge[:, 1])], [[0.0, -0.18, 0.0], [0.0, 0.18, 0.0]], atol=1e-9)
+    assert in_tool[lowest[2:], 2].min() > 0.02  # the other six corners lie 2.9 cm and more above the floor
+    np.testing.assert_allclose(np.linalg.norm(T[:3, 3] - T_sim[:3, 3]), 0.03, atol=1e-12)  # 3 cm from broom_tcp
     for name, tool_name in (("mug", "sponge"), ("window", "wiper")):
         body = mujoco.mj_name2id(sim.model, mujoco.mjtObj.mjOBJ_BODY, tool_name)
         tool = load_task(TASKS / f"{name}.yaml", robot).tools[tool_name]

@@ -8,20 +8,25 @@
 # a disagreement of the two arms about the head's pose is an internal force of the grip, not a force on the
 # floor. The right hand's frame is the broom's grasp frame turned by -125 deg about its y axis (the head's
 # long axis), i.e. the sim's broom_tcp turned by -35 deg about y: z is the floor normal with the stick 55 deg
-# from the vertical (it starts at 56.6 deg). The left hand's is the head seen from the left grasp at the
-# start pose. Start: ./run.sh --task broom (loads config/sim_broom.yaml).
+# from the vertical (it starts at 56.6 deg). Its origin is the middle of the head's lower edge, 3 cm along the
+# head's x from the sim's broom_tcp: with the stick inclined, the head (a box square to the stick) rests on
+# that edge, 2.46 cm below broom_tcp. The planner brings the frame to rest at the floor before pressing;
+# at broom_tcp the edge met the floor halfway down that leg, near its peak speed: first touch 20.2 N up in
+# process, 19 N up (|F| 24.4 N) in the DDS demo; on the edge 11.8 N in both
+# (tests/test_ch7_broom_first_touch.py). The left hand's is the head seen from the left grasp at the start
+# pose. Start: ./run.sh --task broom (loads config/sim_broom.yaml).
 name: broom
 description: "Sweep the floor! -- both hands on the broom, torso, base; pressed with at most 10 N"
 actuators: [left_arm, right_arm, torso, base]
 tools:
   broom:
     hand: right
-    grasp_tcp: {position: [0.0, 0.0, 1.0], rpy: [0.0, -2.181661564992912, 0.0]}    # -125 deg
+    grasp_tcp: {position: [0.03, 0.0, 1.0], rpy: [0.0, -2.181661564992912, 0.0]}   # -125 deg
     mass: 0.35                               # half of the broom (stick 0.4 kg + head 0.3 kg, the sim's body)
     com: [0.0, 0.0, 0.675]                   # in the grasp frame [m]
   broom_left:                                # the same broom head, from the left hand (sim_broom.yaml's grip)
     hand: left
-    grasp_tcp: {position: [-0.67575, -0.00014, -0.00009], rpy: [-2.28213, 0.42884, -2.69202]}
+    grasp_tcp: {position: [-0.67575, 0.02053, 0.02166], rpy: [-2.28213, 0.42884, -2.69202]}
     mass: 0.35                               # the other half
     com: [-0.35075, -0.00010, -0.00007]      # the broom's centre of mass in the left grasp frame [m]
 surfaces:
