@@ -40,6 +40,7 @@ def _trajectory(points, orientation):
 
 
 def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(launch, graph):
+    from diagnostic_msgs.msg import DiagnosticArray
     from geometry_msgs.msg import PoseStamped
     from nav_msgs.msg import Odometry
     from std_srvs.srv import Trigger
@@ -53,6 +54,9 @@ def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(laun
     graph.node.create_subscription(PoseStamped, "/wbc/tcp_pose/right_tcp", tcp.append, 100)
     graph.node.create_subscription(PoseStamped, "/object_poses/mug", mug.append, 100)
     graph.node.create_subscription(Odometry, "/odom", odom.append, 100)
+    diag: dict[str, str] = {}  # the controller's counters: a watchdog hold resets the posture targets
+    graph.node.create_subscription(DiagnosticArray, "/diagnostics", lambda m: diag.update(
+        {kv.key: kv.value for st in m.status if st.name == "wbc_controller" for kv in st.values}), 10)
     pub = graph.node.create_publisher(CartesianTrajectory, "/cartesian_trajectory", 10)
     grasp = graph.node.create_client(Trigger, "/right_hand/grasp")
     start_controller(launch, graph)
@@ -105,11 +109,12 @@ def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(laun
     print(f"exp #4: hand {reach_error * 100:.1f} cm from the mug at the grasp; back at the start pose within "
           f"{tcp_error * 1e3:.1f} mm / {math.degrees(rot_error):.2f} deg; mug carried {carried:.2f} m, "
           f"{in_hand * 100:.1f} cm from the hand; base moved up to {base_moved * 1e3:.0f} mm, closest to the "
-          f"table {min(distances):.3f} m")
+          f"table {min(distances):.3f} m; controller holds {diag.get('holds')}")
     assert reach_error < 0.05  # the grasp reach (grasp_distance), asserted by the service too
     assert tcp_error < 0.02 and rot_error < math.radians(3.0)  # the same TCP pose as at the beginning
     assert carried > 0.4 and in_hand < 0.06 and mug_end[2] > 0.6  # the mug came along, off the table
     assert min(distances) > 0.2  # repelled: without the obstacles the base creeps on to < 0.1 m
+    assert diag.get("holds") == "0"  # no watchdog hold (a stalled machine): it would restart the targets
     assert base_moved > 0.02  # the whole body took part
 
 

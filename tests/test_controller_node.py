@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 import time
+from itertools import pairwise
 
 import numpy as np
 import pytest
@@ -102,6 +103,8 @@ def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
     graph.spin_until(lambda: pub_js.get_subscription_count() and pub_odom.get_subscription_count(), 20.0,
                      "the controller's subscriptions")
 
+    sent: list[float] = []  # wall time of every published state
+
     def publish_states(k0: int, n: int) -> float:
         last = 0.0
         for k in range(k0, k0 + n):
@@ -115,24 +118,33 @@ def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
             pub_js.publish(js)
             pub_odom.publish(od)
             last = time.monotonic()
+            sent.append(last)
             graph.spin_for(0.01)  # 100 Hz: no backlog even when a cycle takes several ms on a loaded machine
         return last
+
+    def unexplained(t0: float, t1: float) -> list:
+        """ERRORs between t0 and t1 that no gap of >= STATE_TIMEOUT in our own publishing explains (a loaded
+        machine may stall this process: then the state is really missing; a slow cycle of the controller is not)."""
+        gaps = [(a, b) for a, b in pairwise(sent) if b - a >= STATE_TIMEOUT]
+        return [e for e in errors if t0 < e[0] < t1 and not any(a + STATE_TIMEOUT <= e[0] <= b + 0.1 for a, b in gaps)]
 
     last = publish_states(1, 100)
     graph.spin_until(lambda: len(cmds) >= 50, 10.0, "commands for the published states")
     n_before = len(cmds)
-    graph.spin_until(lambda: bool(errors), 5.0, "the watchdog ERROR")
-    delay = errors[0][0] - last
+    graph.spin_until(lambda: any(e[0] > last for e in errors), 5.0, "the watchdog ERROR")
+    assert not unexplained(0.0, last)  # while states flow: no ERROR
+    first = next(e for e in errors if e[0] > last)
+    delay = first[0] - last
     holds = [c for c in cmds[n_before - 1:] if c[0] > last]
     print(f"watchdog: ERROR {delay * 1e3:.1f} ms after the last state (timeout {STATE_TIMEOUT * 1e3:.0f} ms)")
-    assert "watchdog" in errors[0][1]
+    assert "watchdog" in first[1]
     assert STATE_TIMEOUT <= delay < STATE_TIMEOUT + 0.010 + 0.010  # timeout + 10 ms (+ DDS/scheduling slack)
     assert holds and holds[0][1] == pytest.approx(0.1)  # the hold command, stamped with the last state
     # recovery: while states flow again, commands come back and no ERROR is reported
     t_resume = time.monotonic()
     t_end = publish_states(1000, 200)
     graph.spin_until(lambda: cmds[-1][1] > 1.19, 10.0, "commands for the new states")
-    assert not [e for e in errors if t_resume + 0.3 < e[0] < t_end]
+    assert not unexplained(t_resume + 0.3, t_end)
     assert len([c for c in cmds if c[0] > t_resume]) >= 150
 
 

@@ -130,8 +130,8 @@ def trajectory_from_msg(msg: CartesianTrajectory, now: float) -> Trajectory:
 
 
 class ControllerNode(Node):
-    def __init__(self) -> None:
-        super().__init__("wbc_controller")
+    def __init__(self, context=None) -> None:
+        super().__init__("wbc_controller", context=context)
         for name, (default, text) in PARAMETERS.items():
             self.declare_parameter(name, default, ParameterDescriptor(description=text, read_only=True))
         p = {name: self.get_parameter(name).value for name in PARAMETERS}
@@ -176,7 +176,9 @@ class ControllerNode(Node):
         self.create_subscription(CartesianTrajectory, "/cartesian_trajectory", self._on_trajectory, 10)
         self.create_service(SetHierarchy, "/set_hierarchy", self._on_set_hierarchy)
         self.create_service(SetBool, "/emergency_stop", self._on_estop)
-        self.create_timer(min(0.005, self.state_timeout / 4), self._watchdog)
+        self._watchdog_period = min(0.005, self.state_timeout / 4)
+        self._cycle_end = 0.0
+        self.create_timer(self._watchdog_period, self._watchdog)
         self.create_timer(0.25, self._publish_diagnostics)
         self.get_logger().info(f"wbc_controller: hierarchy {self.ctl.spec.name!r}, {len(self.ctl.motor_joints)} joints")
 
@@ -238,6 +240,7 @@ class ControllerNode(Node):
         if self.marker_decimation and self._cycles % self.marker_decimation == 0:
             self.pub_markers.publish(collision_markers(self.ctl.last_state, self.marker_distance, js.header.stamp,
                                                        self.ctl.config.obstacles))
+        self._cycle_end = time.monotonic()
 
     def _send(self, stamp: Time, torques: dict[str, float], twist) -> None:
         tw = TwistStamped()
@@ -255,7 +258,12 @@ class ControllerNode(Node):
     def _watchdog(self) -> None:
         if self._last_state_wall is None or self._holding_reason:
             return
-        age = time.monotonic() - self._last_state_wall
+        now = time.monotonic()
+        # right after a long cycle (the first takes ~20 ms, more on a loaded machine) the next states may be
+        # queued behind this timer, not missing: they get one period to be taken first
+        if now - self._cycle_end < self._watchdog_period:
+            return
+        age = now - self._last_state_wall
         if age > self.state_timeout:
             self._holding_reason = f"no state for {age * 1e3:.0f} ms (timeout {self.state_timeout * 1e3:.0f} ms)"
             self.get_logger().error(f"watchdog: {self._holding_reason}; holding")
