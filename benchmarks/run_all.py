@@ -62,6 +62,9 @@ ROWS = [
     ("bench_recorder.py", r"recorder CPU \[% of one core\]\s+(\S+)",
      "recorder CPU, stack topic set at 1 kHz", "% core", "< 10"),
     ("bench_recorder.py", r"messages dropped.*?\s+(\d+)$", "recorder drops", "messages", "0"),
+    # the CPU share holds for the rate reached: a slowed sim node publishes fewer (7300/s at a full 1 kHz)
+    ("bench_recorder.py", r"messages/s recorded in the window\s+(\S+)", "recorder: messages recorded", "per s", "7300"),
+    ("bench_recorder.py", r"recorder CPU per message \[us\]\s+(\S+)", "recorder CPU per message", "us", "< 13.7"),
 ]
 
 
