@@ -1,6 +1,8 @@
 #!/usr/bin/env python3
-"""Benchmark of the whole-body controller: one cycle by component (library, no ROS), and the
-closed loop of the simulator and controller nodes as two processes in lockstep.
+"""Benchmark of the whole-body controller: one cycle by component (library, no ROS; also the same
+states replayed back to back and with a sleep between cycles), and the closed loop of the simulator
+and controller nodes as two processes in lockstep (rate, latency, and the cycle time the node itself
+reports in /diagnostics, with config/controller.yaml).
 
     source scripts/env.sh && python benchmarks/bench_controller.py [--cycles 500] [--seconds 5]
 
@@ -94,7 +96,7 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
 
 def _replay(ctl, states, gap: float) -> list[float]:
     """compute() on recorded states, nothing else run in between but a sleep of ``gap`` [s]: on this
-    VM a cycle after an idle gap costs ~2.5x one that follows the previous at once."""
+    VM a cycle after a 3 ms gap cost 1.4-2.7x one that follows the previous at once (2026-12-21)."""
     us = []
     for k, (y, y_dot, t) in enumerate(states):
         if k == 50:
