@@ -77,7 +77,10 @@ def test_right_tcp_step_response_settles_within_half_a_second(launch, graph):
     assert 0.0 < float(diag["cycle_time_ms"]) <= cyc["max"]
 
 
-def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
+BURST = 40  # states published back to back
+
+
+def test_watchdog_holds_within_timeout_resumes_and_answers_the_newest_state(launch, graph):
     from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
     from justin_sim import SimConfig, Simulator
     from nav_msgs.msg import Odometry
@@ -105,7 +108,7 @@ def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
 
     sent: list[float] = []  # wall time of every published state
 
-    def publish_states(k0: int, n: int) -> float:
+    def publish_states(k0: int, n: int, period: float = 0.01) -> float:
         last = 0.0
         for k in range(k0, k0 + n):
             sec, nsec = divmod(k * 1_000_000, 1_000_000_000)
@@ -119,7 +122,8 @@ def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
             pub_odom.publish(od)
             last = time.monotonic()
             sent.append(last)
-            graph.spin_for(0.01)  # 100 Hz: no backlog even when a cycle takes several ms on a loaded machine
+            if period:
+                graph.spin_for(period)  # 100 Hz: no backlog even when a cycle takes several ms on a loaded machine
         return last
 
     def unexplained(t0: float, t1: float) -> list:
@@ -146,6 +150,13 @@ def test_watchdog_holds_within_timeout_and_resumes(launch, graph):
     graph.spin_until(lambda: cmds[-1][1] > 1.19, 10.0, "commands for the new states")
     assert not unexplained(t_resume + 0.3, t_end)
     assert len([c for c in cmds if c[0] > t_resume]) >= 150
+    # states faster than the node can compute (a burst, back to back): it answers the newest, not a backlog
+    publish_states(2000, BURST, period=0.0)
+    newest = (2000 + BURST - 1) * 1e-3
+    graph.spin_until(lambda: cmds[-1][1] > newest - 1e-6, 10.0, "the command for the burst's newest state")
+    answered = sorted({round(c[1], 6) for c in cmds if c[1] > 1.9995})
+    print(f"burst of {BURST} states in {(sent[-1] - sent[-BURST]) * 1e3:.1f} ms: {len(answered)} answered, {answered}")
+    assert len(answered) < 10  # depth 10 would answer the 10 newest at least
 
 
 BAD_HIERARCHIES = {
