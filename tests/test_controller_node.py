@@ -154,9 +154,11 @@ def test_watchdog_holds_within_timeout_resumes_and_answers_the_newest_state(laun
     publish_states(2000, BURST, period=0.0)
     newest = (2000 + BURST - 1) * 1e-3
     graph.spin_until(lambda: cmds[-1][1] > newest - 1e-6, 10.0, "the command for the burst's newest state")
+    assert cmds[-1][0] - sent[-1] < STATE_TIMEOUT  # computed, not the watchdog's hold (also stamped so)
     answered = sorted({round(c[1], 6) for c in cmds if c[1] > 1.9995})
+    last_ten = [round(newest - k * 1e-3, 6) for k in range(10)]
     print(f"burst of {BURST} states in {(sent[-1] - sent[-BURST]) * 1e3:.1f} ms: {len(answered)} answered, {answered}")
-    assert len(answered) < 10  # depth 10 would answer the 10 newest at least
+    assert sum(t in answered for t in last_ten) <= 5  # a queue of 10 would have them all answered, one by one
 
 
 BAD_HIERARCHIES = {
