@@ -172,7 +172,7 @@ class ControllerNode(Node):
         self.pub_markers = self.create_publisher(MarkerArray, "/wbc/collision_markers", 1)
         self._tcp_pubs: dict[str, tuple] = {}
         # depth 1: a controller slower than the state stream computes on the newest state, not on a backlog
-        # (realtime sim at 1 kHz: state-to-command latency 4.4 ms median instead of 14.9 ms with depth 10)
+        # (realtime sim at 1 kHz: state-to-command latency 4-5 ms median instead of 11-15 ms with depth 10)
         self.create_subscription(JointState, "/joint_states", self._on_joint_states, 1)
         self.create_subscription(Odometry, "/odom", self._on_odom, 1)
         self.create_subscription(CartesianTrajectory, "/cartesian_trajectory", self._on_trajectory, 10)
