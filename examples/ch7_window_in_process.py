@@ -69,6 +69,15 @@ def controller_config(**overrides) -> ControllerConfig:
     return replace(ControllerConfig.from_parameters(p, lambda path: ROOT / path), **overrides)
 
 
+def send_plan(ctl: WholeBodyController, plan, t0: float) -> None:
+    """A planned phase's trajectories to the controller, starting at ``t0`` [s] (as the planner node
+    sends them over /cartesian_trajectory)."""
+    for name, tr in plan.trajectories.items():
+        ctl.set_trajectory(name, CartesianTrajectory([
+            TrajectoryPoint(t0 + float(tk), np.array(p), np.array(q), np.array(v))
+            for tk, p, q, v in zip(tr.times, tr.positions, tr.quaternions, tr.velocities)]))
+
+
 def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: float | None = None,
         posture_factor: float = 1.0) -> Run:
     """Approach, contact and ``execute_time`` [s] of the execute phase (None: all of it), with the posture's
@@ -100,11 +109,7 @@ def run(config: ControllerConfig, contact_settle: float = 1.5, execute_time: flo
     step(1000)
     for phase, settle in (("approach", APPROACH_SETTLE), ("contact", contact_settle), ("execute", 0.0)):
         plan = plan_phase(task, phase, {"wiper": sim.tool_pose("right").matrix()})
-        t0 = sim.state(include_tools=False).time
-        for name, tr in plan.trajectories.items():
-            ctl.set_trajectory(name, CartesianTrajectory([
-                TrajectoryPoint(t0 + float(tk), np.array(p), np.array(q), np.array(v))
-                for tk, p, q, v in zip(tr.times, tr.positions, tr.quaternions, tr.velocities)]))
+        send_plan(ctl, plan, sim.state(include_tools=False).time)
         duration = plan.duration if phase != "execute" or execute_time is None else execute_time
         step(round((duration + settle) * 1000), record=phase == "execute")
     return Run(np.array(t) - t[0], np.array(force), np.array(base, dtype=float))

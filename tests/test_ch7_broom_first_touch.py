@@ -11,12 +11,16 @@ reads them from /wbc/tcp_pose).
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 import yaml
 from sim_helpers import REPO_ROOT as ROOT
+
+sys.path.insert(0, str(ROOT / "examples"))
+import ch7_window_in_process as exp  # the in-process Ch. 7 runner: controller config, plan sending
 
 pytestmark = [pytest.mark.slow, pytest.mark.timeout(400)]
 
@@ -30,18 +34,15 @@ def first_touch(task_file: Path) -> tuple[np.ndarray, np.ndarray, float]:
     from sim_helpers import sim_broom_start
     from task_planner import RobotInfo, load_task, plan_phase
     from wbc_controller.hierarchy_spec import load_hierarchy
-    from wbc_controller.trajectory import CartesianTrajectory, TrajectoryPoint
-    from wbc_controller.whole_body import ControllerConfig, WholeBodyController
+    from wbc_controller.whole_body import WholeBodyController
 
-    task = load_task(task_file, RobotInfo.from_yaml(ROOT / "config/robots/justin.yaml"))
+    task = load_task(task_file, RobotInfo.from_yaml(exp.ROBOT))
     sim = Simulator(SimConfig(scene="scene"))
     positions, attachments = sim_broom_start()
     sim.set_configuration(positions)
     for side, tool in attachments:
         sim.attach_tool(tool, side)
-    params = yaml.safe_load((ROOT / "config/controller.yaml").read_text())["wbc_controller"]["ros__parameters"]
-    config = ControllerConfig.from_parameters(params, lambda path: ROOT / path)  # as the node
-    ctl = WholeBodyController(config, load_hierarchy(ROOT / "config/hierarchies/justin_default.yaml"))
+    ctl = WholeBodyController(exp.controller_config(), load_hierarchy(ROOT / "config/hierarchies/justin_default.yaml"))
     head = sim.tools["broom"].tcp_site
     frames: dict[str, np.ndarray] = {}
     t, up = [], []
@@ -67,11 +68,7 @@ def first_touch(task_file: Path) -> tuple[np.ndarray, np.ndarray, float]:
     step(1000)
     for phase, settle in (("approach", 1.5), ("contact", 0.5)):
         plan = plan_phase(task, phase, {name: frames[name] for name in ("broom", "broom_left")})
-        t0 = sim.state(include_tools=False).time
-        for name, tr in plan.trajectories.items():
-            ctl.set_trajectory(name, CartesianTrajectory([
-                TrajectoryPoint(t0 + float(tk), np.array(p), np.array(q), np.array(v))
-                for tk, p, q, v in zip(tr.times, tr.positions, tr.quaternions, tr.velocities)]))
+        exp.send_plan(ctl, plan, sim.state(include_tools=False).time)
         step(round((plan.duration + settle) * 1000), record=phase == "contact")
     return np.array(t) - t[0], np.array(up), plan.duration
 

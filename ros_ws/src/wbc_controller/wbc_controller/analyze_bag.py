@@ -13,6 +13,7 @@ import sys
 from pathlib import Path
 
 from .analysis import format_summary, read_run, summarize, write_plots
+from .analysis.metrics import FORCE_AXES
 from .recording import reindex
 
 
@@ -37,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--fraction", type=float, default=0.01, help="storage convergence threshold [-]")
     parser.add_argument("--tolerance", type=float, default=1e-6, help="allowed storage rise [J]")
     parser.add_argument("--force-limit", type=float, help="contact-force limit to check the peaks against [N]")
-    parser.add_argument("--force-axis", choices=["norm", "x", "y", "z"], default="norm",
+    parser.add_argument("--force-axis", choices=list(FORCE_AXES), default="norm",
                         help="peaks of the force's norm or of one component, in the frame the wrench topic reports in")
     args = parser.parse_args(argv)
     if not (args.bag / "metadata.yaml").is_file() or not list(args.bag.glob("*.mcap")):
