@@ -3,6 +3,9 @@
 from __future__ import annotations
 
 import math
+import os
+import re
+import signal
 import time
 from itertools import pairwise
 
@@ -159,6 +162,41 @@ def test_watchdog_holds_within_timeout_resumes_and_answers_the_newest_state(laun
     last_ten = [round(newest - k * 1e-3, 6) for k in range(10)]
     print(f"burst of {BURST} states in {(sent[-1] - sent[-BURST]) * 1e3:.1f} ms: {len(answered)} answered, {answered}")
     assert sum(t in answered for t in last_ten) <= 5  # a queue of 10 would have them all answered, one by one
+
+
+def test_with_sim_time_the_watchdog_holds_when_the_simulator_dies(launch, graph):
+    """use_sim_time: a killed simulator stops /clock too; the watchdog and /diagnostics must not stop with it."""
+    from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus
+    from sensor_msgs.msg import JointState
+
+    cmds: list[float] = []
+    diags: list[tuple[float, bool, str]] = []  # (time, ERROR?, message)
+
+    def on_diag(msg):
+        for st in msg.status:
+            if st.name == "wbc_controller":
+                diags.append((time.monotonic(), st.level == DiagnosticStatus.ERROR, st.message))
+
+    graph.node.create_subscription(JointState, "/joint_effort_command", lambda _m: cmds.append(time.monotonic()), 100)
+    graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
+    sim = start_sim(launch, graph, "--ros-args", "-p", "mode:=realtime", "-p", "scene:=empty")
+    start_controller(launch, graph, "-p", "use_sim_time:=true")
+    graph.spin_until(lambda: len(cmds) > 200, 40.0, "commands on sim time")
+    t_kill = time.monotonic()
+    os.killpg(sim.proc.pid, signal.SIGKILL)  # the simulator dies: no state, no /clock
+    graph.spin_for(1.0)
+    sim.proc.wait(5.0)
+    errors = [d for d in diags if d[0] > t_kill and d[1]]
+    assert errors, f"no ERROR in the second after the simulator died; diagnostics: {diags[-3:]}"
+    delay = errors[0][0] - t_kill  # an upper bound of the time since its last state
+    age = re.search(r"no state for (\d+) ms", errors[0][2])  # the state's age when the controller held
+    print(f"sim time, simulator killed: ERROR received {delay * 1e3:.1f} ms after the kill, '{errors[0][2]}'; "
+          f"{sum(d[0] > t_kill for d in diags)} diagnostics in the second after")
+    assert age, errors[0][2]
+    assert STATE_TIMEOUT * 1e3 <= int(age.group(1)) < (STATE_TIMEOUT + 0.010) * 1e3  # timeout + 10 ms
+    assert delay < STATE_TIMEOUT + 0.010 + 0.010  # (+ DDS/scheduling slack)
+    assert any(c > t_kill + STATE_TIMEOUT for c in cmds)  # the hold command
+    assert sum(d[0] > t_kill for d in diags) >= 3  # the 4 Hz diagnostics go on without /clock
 
 
 BAD_HIERARCHIES = {

@@ -35,6 +35,7 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import Point, PointStamped, PoseStamped, TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
+from rclpy.clock import Clock, ClockType
 from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
@@ -180,8 +181,11 @@ class ControllerNode(Node):
         self.create_service(SetBool, "/emergency_stop", self._on_estop)
         self._watchdog_period = min(0.005, self.state_timeout / 4)
         self._cycle_end = 0.0
-        self.create_timer(self._watchdog_period, self._watchdog)
-        self.create_timer(0.25, self._publish_diagnostics)
+        # steady clock, not the node's: with use_sim_time a dead simulator stops /clock, and timers on sim time
+        # would stop with it (no watchdog hold, no diagnostics)
+        steady = Clock(clock_type=ClockType.STEADY_TIME)
+        self.create_timer(self._watchdog_period, self._watchdog, clock=steady)
+        self.create_timer(0.25, self._publish_diagnostics, clock=steady)
         self.get_logger().info(f"wbc_controller: hierarchy {self.ctl.spec.name!r}, {len(self.ctl.motor_joints)} joints")
 
     # ------------------------------------------------------------------ state in, command out
