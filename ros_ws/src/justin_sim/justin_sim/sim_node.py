@@ -45,7 +45,8 @@ from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
 from geometry_msgs.msg import PoseStamped, TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import Executor, ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.signals import SignalHandlerOptions
 from rosgraph_msgs.msg import Clock
@@ -386,7 +387,7 @@ class SimNode(Node):
             print(f"justin_sim: rendered {self.frames.close()}", flush=True)
             self.frames = None
 
-    def run(self, executor: SingleThreadedExecutor, stop: threading.Event) -> None:
+    def run(self, executor: Executor, stop: threading.Event) -> None:
         """Step and serve callbacks until ``stop`` is set (SIGINT/SIGTERM) or rclpy shuts down."""
         self._stop = stop
         if self.mode == "lockstep":
@@ -397,7 +398,7 @@ class SimNode(Node):
     def _running(self) -> bool:
         return rclpy.ok(context=self.context) and not self._stop.is_set()
 
-    def _run_lockstep(self, executor: SingleThreadedExecutor) -> None:
+    def _run_lockstep(self, executor: Executor) -> None:
         # Until the first command arrives the first state is published again and again and physics
         # waits (a controller may be discovered seconds late: Fast DDS re-announces every 3 s); from
         # then on a missing command is waited for at most lockstep_timeout.
@@ -422,7 +423,7 @@ class SimNode(Node):
                 executor.spin_once(timeout_sec=0.02 if waiting else min(deadline - now, 0.02))
             self.step()
 
-    def _run_realtime(self, executor: SingleThreadedExecutor) -> None:
+    def _run_realtime(self, executor: Executor) -> None:
         paced = self.real_time_factor > 0.0
         dt_wall = self.config.timestep / self.real_time_factor if paced else 0.0
         next_step = time.monotonic()
@@ -454,7 +455,9 @@ def main(args: list[str] | None = None) -> None:
     node = None
     try:
         node = SimNode()
-        executor = SingleThreadedExecutor()
+        # rclpy's C++ events executor: no Python wait set rebuilt per spin_once (lockstep with the
+        # controller: about 1.3x the steps per second of the SingleThreadedExecutor, with the controller on it too)
+        executor = EventsExecutor()
         executor.add_node(node)
         node.run(executor, stop)
     except ExternalShutdownException:
