@@ -180,14 +180,16 @@ def test_with_sim_time_the_watchdog_holds_when_the_simulator_dies(launch, graph)
     graph.node.create_subscription(JointState, "/joint_effort_command", lambda _m: cmds.append(time.monotonic()), 100)
     graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
     sim = start_sim(launch, graph, "--ros-args", "-p", "mode:=realtime", "-p", "scene:=empty")
-    start_controller(launch, graph, "-p", "use_sim_time:=true")
+    ctl = start_controller(launch, graph, "-p", "use_sim_time:=true")
     graph.spin_until(lambda: len(cmds) > 200, 40.0, "commands on sim time")
     t_kill = time.monotonic()
     os.killpg(sim.proc.pid, signal.SIGKILL)  # the simulator dies: no state, no /clock
     graph.spin_for(1.0)
     sim.proc.wait(5.0)
     errors = [d for d in diags if d[0] > t_kill and d[1]]
-    assert errors, f"no ERROR in the second after the simulator died; diagnostics: {diags[-3:]}"
+    after = [d[1:] for d in diags if d[0] > t_kill]
+    assert errors, (f"no ERROR in the second after the simulator died; diagnostics after it: {after[:3]} ({len(after)}); "
+                    f"controller alive: {ctl.proc.poll() is None}, its log: {ctl.output()[-1500:]}")
     delay = errors[0][0] - t_kill  # an upper bound of the time since its last state
     age = re.search(r"no state for (\d+) ms", errors[0][2])  # the state's age when the controller held
     print(f"sim time, simulator killed: ERROR received {delay * 1e3:.1f} ms after the kill, '{errors[0][2]}'; "

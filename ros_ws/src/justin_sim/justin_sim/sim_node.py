@@ -455,8 +455,8 @@ def main(args: list[str] | None = None) -> None:
     node = None
     try:
         node = SimNode()
-        # rclpy's C++ events executor: no Python wait set rebuilt per spin_once (lockstep with the
-        # controller: about 1.3x the steps per second of the SingleThreadedExecutor, with the controller on it too)
+        # rclpy's C++ events executor: no Python wait set rebuilt per spin_once; the node's CPU per lockstep step
+        # halves (0.9-1.5 against 2.4-2.8 ms, a slow hour) and its 4 Hz diagnostics keep their period
         executor = EventsExecutor()
         executor.add_node(node)
         node.run(executor, stop)

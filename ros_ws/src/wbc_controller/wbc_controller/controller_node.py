@@ -36,8 +36,7 @@ from geometry_msgs.msg import Point, PointStamped, PoseStamped, TwistStamped, Wr
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
+from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
@@ -433,9 +432,9 @@ def main(args: list[str] | None = None) -> None:
     node = None
     try:
         node = ControllerNode()
-        # rclpy's C++ events executor: no Python wait set rebuilt per state (with the simulator on it
-        # too, lockstep runs at about 1.3x the steps per second of the SingleThreadedExecutor)
-        executor = EventsExecutor()
+        # not rclpy's EventsExecutor: with states coming faster than the node computes (real-time sim at 1 kHz)
+        # it let the 4 Hz diagnostics timer wait up to 1 s, and the watchdog with it (seen once after a dead sim)
+        executor = SingleThreadedExecutor()
         executor.add_node(node)
         while not stop.is_set():
             executor.spin_once(timeout_sec=0.1)
