@@ -1,9 +1,11 @@
-"""The controller node's watchdog in process, with its timing controlled: a slow cycle is not stale state.
+"""The controller node in process, fed serialized states by hand (its subscriptions are raw).
 
-The node is built from config/controller.yaml and fed one state by hand; its compute is slowed down to
-80 ms (the first cycle takes ~20 ms, several times that on a loaded machine). Right after such a cycle
-the next state may still wait in the executor's queue behind the watchdog's timer, so the watchdog
-gives it one period; a state that really stays away is still caught after the timeout.
+The watchdog with its timing controlled: compute is slowed down to 80 ms (the first cycle takes
+~20 ms, several times that on a loaded machine). Right after such a cycle the next state may still
+wait in the executor's queue behind the watchdog's timer, so the watchdog gives it one period; a
+state that really stays away is still caught after the timeout.
+
+Malformed state bytes: counted, reported with the reason, never computed on.
 """
 
 from __future__ import annotations
@@ -38,7 +40,7 @@ def node():
         rclpy.shutdown(context=context)
 
 
-def _feed_state(node, stamp_ns: int) -> None:
+def _state_messages(stamp_ns: int):
     from justin_sim import SimConfig, Simulator
     from nav_msgs.msg import Odometry
     from sensor_msgs.msg import JointState
@@ -50,8 +52,15 @@ def _feed_state(node, stamp_ns: int) -> None:
     od = Odometry()
     od.header.stamp = js.header.stamp
     od.pose.pose.orientation.w = 1.0
-    node._on_odom(od)
-    node._on_joint_states(js)
+    return js, od
+
+
+def _feed_state(node, stamp_ns: int) -> None:
+    from rclpy.serialization import serialize_message
+
+    js, od = _state_messages(stamp_ns)
+    node._on_odom(serialize_message(od))
+    node._on_joint_states(serialize_message(js))
 
 
 def test_a_slow_cycle_does_not_trip_the_watchdog_but_missing_state_does(node, monkeypatch):
@@ -69,3 +78,26 @@ def test_a_slow_cycle_does_not_trip_the_watchdog_but_missing_state_does(node, mo
     time.sleep(node.state_timeout + 0.01)  # no state comes
     node._watchdog()
     assert node._holding_reason.startswith("no state for") and node._counts["holds"] == 1
+
+
+def test_malformed_state_bytes_are_counted_with_the_reason_and_never_computed(node):
+    import math
+
+    from rclpy.serialization import serialize_message
+
+    js, od = _state_messages(1_000_000)
+    bad_odom = serialize_message(od)
+    od.twist.twist.angular.z = math.nan
+    cases = [
+        ("joint_states", serialize_message(js)[:40], "joint_states: sensor_msgs/JointState: name[0] is not a NUL-terminated string"),
+        ("joint_states", b"\x00\x00" + serialize_message(js)[2:], "encapsulation 0000"),
+        ("odom", serialize_message(od), "odom: non-finite values"),
+        ("odom", bad_odom[:100], "odom: nav_msgs/Odometry: 100 bytes, too short for pose and twist"),
+    ]
+    js.position = js.position[:-1]
+    cases.append(("joint_states", serialize_message(js), "joint_states: lengths differ"))
+    for n, (topic, raw, reason) in enumerate(cases, start=1):
+        (node._on_joint_states if topic == "joint_states" else node._on_odom)(raw)
+        assert node._counts["malformed_states"] == n and reason in node._last_rejection, node._last_rejection
+    _feed_state(node, 2_000_000)  # none was stored: the first good state is computed
+    assert node._counts["cycles"] == 1 and node._counts["holds"] == 0

@@ -47,6 +47,7 @@ from wbc_msgs.srv import SetHierarchy
 from .cycle_times import CycleTimes
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
 from .model import ConfigError
+from .state_cdr import CdrError, JointStateView, OdometryView, read_joint_state, read_odometry
 from .stop_signals import init_with_stop_event
 from .tasks import icr
 from .trajectory import CartesianTrajectory as Trajectory
@@ -149,8 +150,8 @@ class ControllerNode(Node):
         self.marker_distance = float(p["marker_distance"])
         self.base_frame = p["base_frame"]
 
-        self._js: JointState | None = None
-        self._odom: Odometry | None = None
+        self._js: JointStateView | None = None
+        self._odom: OdometryView | None = None
         self._done_stamp: float | None = None
         self._last_state_wall = None
         self._last_y = None
@@ -173,9 +174,10 @@ class ControllerNode(Node):
         self.pub_markers = self.create_publisher(MarkerArray, "/wbc/collision_markers", 1)
         self._tcp_pubs: dict[str, tuple] = {}
         # depth 1: a controller slower than the state stream computes on the newest state, not on a backlog
-        # (realtime sim at 1 kHz: state-to-command latency 4-5 ms median instead of 11-15 ms with depth 10)
-        self.create_subscription(JointState, "/joint_states", self._on_joint_states, 1)
-        self.create_subscription(Odometry, "/odom", self._on_odom, 1)
+        # (realtime sim at 1 kHz: state-to-command latency 4-5 ms median instead of 11-15 ms with depth 10).
+        # raw: the few fields needed are read from the CDR bytes (state_cdr), not converted field by field
+        self.create_subscription(JointState, "/joint_states", self._on_joint_states, 1, raw=True)
+        self.create_subscription(Odometry, "/odom", self._on_odom, 1, raw=True)
         self.create_subscription(CartesianTrajectory, "/cartesian_trajectory", self._on_trajectory, 10)
         self.create_service(SetHierarchy, "/set_hierarchy", self._on_set_hierarchy)
         self.create_service(SetBool, "/emergency_stop", self._on_estop)
@@ -189,39 +191,60 @@ class ControllerNode(Node):
         self.get_logger().info(f"wbc_controller: hierarchy {self.ctl.spec.name!r}, {len(self.ctl.motor_joints)} joints")
 
     # ------------------------------------------------------------------ state in, command out
-    def _on_joint_states(self, msg: JointState) -> None:
+    def _on_joint_states(self, raw: bytes) -> None:
+        try:
+            msg = read_joint_state(raw, self._js)
+        except CdrError as err:
+            self._malformed(f"joint_states: {err}")
+            return
         if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name) or not (
             np.all(np.isfinite(msg.position)) and np.all(np.isfinite(msg.velocity))
         ):
-            self._counts["malformed_states"] += 1
-            self._last_rejection = "joint_states: lengths differ or non-finite values"
+            self._malformed("joint_states: lengths differ or non-finite values")
             return
         self._js = msg
         self._try_cycle()
 
-    def _on_odom(self, msg: Odometry) -> None:
+    def _on_odom(self, raw: bytes) -> None:
+        try:
+            msg = read_odometry(raw)
+        except CdrError as err:
+            self._malformed(f"odom: {err}")
+            return
+        if not (np.all(np.isfinite(msg.orientation)) and np.all(np.isfinite(msg.position))
+                and np.all(np.isfinite(msg.linear)) and np.all(np.isfinite(msg.angular))):
+            self._malformed("odom: non-finite values")
+            return
         self._odom = msg
         self._try_cycle()
+
+    def _malformed(self, reason: str) -> None:
+        self._counts["malformed_states"] += 1
+        self._last_rejection = reason
 
     def _try_cycle(self) -> None:
         js, odom = self._js, self._odom
         if js is None or odom is None:
             return
-        t = _stamp_s(js.header.stamp)
-        if abs(_stamp_s(odom.header.stamp) - t) > 1e-9 or t == self._done_stamp:
+        if (js.sec, js.nanosec) != (odom.sec, odom.nanosec):
+            return
+        t = js.sec + 1e-9 * js.nanosec
+        if t == self._done_stamp:
             return
         self._done_stamp = t
         self._last_state_wall = time.monotonic()
-        q = odom.pose.pose.orientation
-        yaw = 2.0 * math.atan2(q.z, q.w)
-        tw = odom.twist.twist
+        stamp = Time(sec=js.sec, nanosec=js.nanosec)
+        _, _, qz, qw = odom.orientation.tolist()
+        yaw = 2.0 * math.atan2(qz, qw)
+        px, py, _ = odom.position.tolist()
+        vx, vy, _ = odom.linear.tolist()
         y, y_dot = self.ctl.generalized(
-            dict(zip(js.name, js.position)), dict(zip(js.name, js.velocity)),
-            (odom.pose.pose.position.x, odom.pose.pose.position.y, yaw), (tw.linear.x, tw.linear.y, tw.angular.z),
+            dict(zip(js.name, js.position.tolist())), dict(zip(js.name, js.velocity.tolist())),
+            (px, py, yaw), (vx, vy, float(odom.angular[2])),
         )
         self._last_y = y
         if self._estop:
-            self._send_hold(js.header.stamp, y, y_dot)
+            self._send_hold(stamp, y, y_dot)
             return
         if self._holding_reason:
             self.get_logger().info(f"state is back after: {self._holding_reason}; resuming")
@@ -233,18 +256,18 @@ class ControllerNode(Node):
         except NonFiniteOutput as err:
             self._counts["non_finite"] += 1
             self._last_rejection = str(err)
-            self._send_hold(js.header.stamp, y, y_dot)
+            self._send_hold(stamp, y, y_dot)
             return
         self._cycle_time = time.perf_counter() - start
         self._cycle_times.add(self._cycle_time)
         self._counts["cycles"] += 1
         self._counts["saturated_torques"] += out.saturated
-        self._send(js.header.stamp, out.torques, out.base_twist)
+        self._send(stamp, out.torques, out.base_twist)
         self._cycles += 1
         if self._cycles % self.decimation == 0:
-            self._publish_state(js.header.stamp, out)
+            self._publish_state(stamp, out)
         if self.marker_decimation and self._cycles % self.marker_decimation == 0:
-            self.pub_markers.publish(collision_markers(self.ctl.last_state, self.marker_distance, js.header.stamp,
+            self.pub_markers.publish(collision_markers(self.ctl.last_state, self.marker_distance, stamp,
                                                        self.ctl.config.obstacles))
         self._cycle_end = time.monotonic()
 
@@ -273,7 +296,7 @@ class ControllerNode(Node):
         if age > self.state_timeout:
             self._holding_reason = f"no state for {age * 1e3:.0f} ms (timeout {self.state_timeout * 1e3:.0f} ms)"
             self.get_logger().error(f"watchdog: {self._holding_reason}; holding")
-            stamp = self._js.header.stamp if self._js is not None else Time()
+            stamp = Time(sec=self._js.sec, nanosec=self._js.nanosec) if self._js is not None else Time()
             self._send_hold(stamp, self._last_y, np.zeros_like(self._last_y))
             self._publish_diagnostics()
 
