@@ -192,6 +192,11 @@ class SimNode(Node):
         self._released_stamp: float | None = None
         self._publish_count = 0
         self._js = JointState(name=list(self.sim.joint_names))
+        # reused every step (publish copies them): a new Odometry costs ~16 us of nested constructors
+        self._odom = Odometry()
+        self._odom.header.frame_id = self.odom_frame
+        self._odom.child_frame_id = self.base_frame
+        self._clock_msg = Clock()
 
         self.pub_clock = self.create_publisher(Clock, "/clock", 10)
         self.pub_joints = self.create_publisher(JointState, "/joint_states", 10)
@@ -307,22 +312,23 @@ class SimNode(Node):
     def publish_state(self) -> None:
         s = self.sim.state(include_tools=False)
         stamp = _stamp(s.time)
-        self.pub_clock.publish(Clock(clock=stamp))
+        self._clock_msg.clock = stamp
+        self.pub_clock.publish(self._clock_msg)
         js = self._js
         js.header.stamp = stamp
         js.position = _doubles(s.position)
         js.velocity = _doubles(s.velocity)
         js.effort = _doubles(s.effort)
         self.pub_joints.publish(js)
-        odom = Odometry()
+        odom = self._odom
         odom.header.stamp = stamp
-        odom.header.frame_id = self.odom_frame
-        odom.child_frame_id = self.base_frame
-        x, y, yaw = s.base_pose
-        odom.pose.pose.position.x, odom.pose.pose.position.y = float(x), float(y)
-        odom.pose.pose.orientation.z, odom.pose.pose.orientation.w = float(np.sin(yaw / 2)), float(np.cos(yaw / 2))
-        odom.twist.twist.linear.x, odom.twist.twist.linear.y = float(s.base_twist[0]), float(s.base_twist[1])
-        odom.twist.twist.angular.z = float(s.base_twist[2])
+        x, y, yaw = s.base_pose.tolist()
+        pose = odom.pose.pose
+        pose.position.x, pose.position.y = x, y
+        pose.orientation.z, pose.orientation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        vx, vy, wz = s.base_twist.tolist()
+        twist = odom.twist.twist
+        twist.linear.x, twist.linear.y, twist.angular.z = vx, vy, wz
         self.pub_odom.publish(odom)
         self._publish_count += 1
         if self._publish_count % self.aux_decimation == 0:
