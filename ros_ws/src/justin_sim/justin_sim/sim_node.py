@@ -461,8 +461,9 @@ def main(args: list[str] | None = None) -> None:
     node = None
     try:
         node = SimNode()
-        # rclpy's C++ events executor: no Python wait set rebuilt per spin_once; the node's CPU per lockstep step
-        # halves (0.9-1.5 against 2.4-2.8 ms, a slow hour) and its 4 Hz diagnostics keep their period
+        # rclpy's C++ events executor: no Python wait set rebuilt per spin_once. Paced at 1 kHz the node keeps
+        # 0.96-1.00x real time (0.44-0.63x on the SingleThreadedExecutor, same hour), its CPU per lockstep step
+        # halves, and its 4 Hz diagnostics keep their period
         executor = EventsExecutor()
         executor.add_node(node)
         node.run(executor, stop)

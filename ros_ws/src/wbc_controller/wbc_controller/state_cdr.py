@@ -1,6 +1,6 @@
 """The controller's two state messages read straight from their serialized CDR bytes.
 
-rclpy turns a taken message into Python objects field by field: 20 us for a 17-joint
+rclpy turns a taken message into Python objects field by field: 14-23 us for a 17-joint
 sensor_msgs/JointState, 50-70 us for a nav_msgs/Odometry (eleven nested messages, two 36-double
 covariances) on this machine, every cycle. The controller needs a few fields of each, so it
 subscribes raw and reads them here (1-3 us): numbers with ``struct``, arrays as numpy views.
