@@ -456,7 +456,7 @@ def main(args: list[str] | None = None) -> None:
     try:
         node = ControllerNode()
         # not rclpy's EventsExecutor: with states coming faster than the node computes (real-time sim at 1 kHz)
-        # it let the 4 Hz diagnostics timer wait up to 1 s, and the watchdog with it (seen once after a dead sim)
+        # it let the 4 Hz diagnostics timer wait up to 1 s; the watchdog's timer would wait the same way
         executor = SingleThreadedExecutor()
         executor.add_node(node)
         while not stop.is_set():
