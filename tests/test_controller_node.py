@@ -193,7 +193,7 @@ def test_with_sim_time_the_watchdog_holds_when_the_simulator_stops(launch, graph
     after = [d[1:] for d in diags if d[0] > t_stop]
     assert errors, (f"no ERROR in the second after the simulator stopped; diagnostics after it: {after[:3]} ({len(after)}); "
                     f"controller alive: {ctl.proc.poll() is None}, its log: {ctl.output()[-1500:]}")
-    delay = errors[0][0] - t_stop  # ~ the time since its last state (the loop ends within a step of SIGINT)
+    delay = errors[0][0] - t_stop  # the state's age at the hold + the sim's reaction to SIGINT (~10-15 ms)
     age = re.search(r"no state for (\d+) ms", errors[0][2])  # the state's age when the controller held
     print(f"sim time, simulator stopped: ERROR received {delay * 1e3:.1f} ms after SIGINT, '{errors[0][2]}'; "
           f"{sum(d[0] > t_stop for d in diags)} diagnostics in the second after")
