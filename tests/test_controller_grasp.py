@@ -63,6 +63,10 @@ def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(laun
     start_sim(launch, graph, "--ros-args", "-p", "mode:=lockstep", "-p", "lockstep_timeout:=2.0", "-p", "aux_decimation:=5")
     graph.spin_until(lambda: len(tcp) > 60 and mug and pub.get_subscription_count(), 60.0, "the loop")
     assert grasp.wait_for_service(timeout_sec=10.0)
+    diag.clear()
+    graph.spin_until(lambda: "holds" in diag, 5.0, "the controller's diagnostics")
+    # a hold while the loop starts (seen once: no new state for 0.34 s after the first) restarts nothing of the task yet
+    holds_at_start = diag["holds"]
 
     # the object frame as the tracking system would give it, and the hand's grasp point in the TCP frame
     robot = RobotModel.from_yaml(REPO_ROOT / "config" / "robots" / "justin.yaml")
@@ -109,12 +113,12 @@ def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(laun
     print(f"exp #4: hand {reach_error * 100:.1f} cm from the mug at the grasp; back at the start pose within "
           f"{tcp_error * 1e3:.1f} mm / {math.degrees(rot_error):.2f} deg; mug carried {carried:.2f} m, "
           f"{in_hand * 100:.1f} cm from the hand; base moved up to {base_moved * 1e3:.0f} mm, closest to the "
-          f"table {min(distances):.3f} m; controller holds {diag.get('holds')}")
+          f"table {min(distances):.3f} m; controller holds {holds_at_start} at the start, {diag.get('holds')} at the end")
     assert reach_error < 0.05  # the grasp reach (grasp_distance), asserted by the service too
     assert tcp_error < 0.02 and rot_error < math.radians(3.0)  # the same TCP pose as at the beginning
     assert carried > 0.4 and in_hand < 0.06 and mug_end[2] > 0.6  # the mug came along, off the table
     assert min(distances) > 0.2  # repelled: without the obstacles the base creeps on to < 0.1 m
-    assert diag.get("holds") == "0"  # no watchdog hold (a stalled machine): it would restart the targets
+    assert diag.get("holds") == holds_at_start  # no watchdog hold during the task (a stall): it would restart the targets
     assert base_moved > 0.02  # the whole body took part
 
 
