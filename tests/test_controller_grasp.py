@@ -65,7 +65,7 @@ def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(laun
     assert grasp.wait_for_service(timeout_sec=10.0)
     diag.clear()
     graph.spin_until(lambda: "holds" in diag, 5.0, "the controller's diagnostics")
-    # a hold while the loop starts (seen once: no new state for 0.34 s after the first) restarts nothing of the task yet
+    # a hold while the loop starts (seen once: 0.34 s without a new state, before the task) restarts nothing of it
     holds_at_start = diag["holds"]
 
     # the object frame as the tracking system would give it, and the hand's grasp point in the TCP frame
