@@ -81,6 +81,23 @@ def _collisions(pair_index, distance, points, direction, n_checked) -> Collision
     return cd
 
 
+_BASE_INERTIA: list = [None, None]  # [the last base_inertia given, its validated array]
+
+
+def _base_inertia(value, nb: int) -> np.ndarray:
+    """``base_inertia`` as a read-only (nb,) array of finite values > 0; a controller passes the same
+    tuple every cycle, which is validated once (the numpy checks cost ~15 us a cycle)."""
+    if value is _BASE_INERTIA[0] and _BASE_INERTIA[1].shape == (nb,):
+        return _BASE_INERTIA[1]
+    m = np.array(value, dtype=float).reshape(-1)
+    if nb == 0 or m.shape != (nb,) or not (np.all(np.isfinite(m)) and np.all(m > 0.0)):
+        raise StateError(f"base_inertia: expected {nb} finite values > 0 for the planar base, got {value!r}")
+    m.setflags(write=False)
+    if isinstance(value, tuple) and all(type(v) in (float, int) for v in value):  # immutable: recognised by identity
+        _BASE_INERTIA[:] = [value, m]
+    return m
+
+
 class RobotState:
     """Kinematics/dynamics of ``robot`` at (y [m|rad], y_dot [m/s|rad/s]).
 
@@ -163,14 +180,11 @@ class RobotState:
         self._n_bar = 0
         if base_inertia is not None:  # (5.16): M_bar = diag(M_adm, M_qq)
             nb = robot.n_base
-            m = np.array(base_inertia, dtype=float).reshape(-1)
-            if nb == 0 or m.shape != (nb,) or not (np.all(np.isfinite(m)) and np.all(m > 0.0)):
-                raise StateError(f"base_inertia: expected {nb} finite values > 0 for the planar base, "
-                                 f"got {base_inertia!r}")
+            m = _base_inertia(base_inertia, nb)
             M = M_phys.copy()
             M[:nb, :] = 0.0
             M[:, :nb] = 0.0
-            M[range(nb), range(nb)] = m
+            M.flat[0:nb * (n + 1):n + 1] = m  # the diagonal's first nb entries (fancy indexing costs ~7 us more)
             self._n_bar = nb
         # M is SPD: one Cholesky per cycle, shared by every task (3.20: "inverting the joint
         # inertia matrix has to be done only once per sample time") and by the hierarchy
