@@ -8,7 +8,10 @@ wrenches at 100 Hz), and this process publishes the controller's topics (/joint_
 /cmd_vel, /storage_functions, /hierarchy_state) at 1 kHz. The recorder's CPU time comes from
 /proc/<pid>/task/*/stat, split into its Python thread and the DDS threads (receive, events);
 the message rate in the window from the bag's log times; drops from the recorder's own count
-(publisher sequence gaps, message-lost events). Prints one table.
+(publisher sequence gaps, message-lost events). The same load then runs against
+``dds_receive_floor.py``, a process subscribed to the same topics that records nothing: once never
+taking (the middleware's receive path alone), once taking and dropping every message (+ rclpy's
+take). Prints one table.
 """
 
 from __future__ import annotations
@@ -48,7 +51,54 @@ def messages_between(bag_dir: Path, start_ns: int, end_ns: int) -> int:
 
     (path,) = bag_dir.glob("*/*.mcap")
     with open(path, "rb") as fh:
-        return sum(1 for _ in make_reader(fh).iter_messages(start_time=start_ns, end_time=end_ns))
+        return sum(1 for _ in make_reader(fh).iter_messages(starting_at=start_ns, ending_before=end_ns))
+
+
+def _publishers(graph):
+    import interface_samples as samples
+    from geometry_msgs.msg import TwistStamped
+    from sensor_msgs.msg import JointState
+    from wbc_msgs.msg import HierarchyState, StorageFunctions
+
+    node = graph.node
+    return {
+        "/joint_effort_command": (node.create_publisher(JointState, "/joint_effort_command", 100),
+                                  JointState(name=[f"j{i}" for i in range(17)], effort=[0.0] * 17)),
+        "/cmd_vel": (node.create_publisher(TwistStamped, "/cmd_vel", 100), TwistStamped()),
+        "/storage_functions": (node.create_publisher(StorageFunctions, "/storage_functions", 100),
+                               samples.storage_functions()),
+        "/hierarchy_state": (node.create_publisher(HierarchyState, "/hierarchy_state", 100),
+                             samples.hierarchy_state()),
+    }
+
+
+def run_load(graph, pubs, logs: Path, subscriber: NodeProcess, subscribed, seconds: float) -> dict:
+    """The simulator in real time plus the controller topics at 1 kHz from this process, with
+    ``subscriber`` (a started process) listening; ``subscribed()`` says when it has every topic.
+    Returns the subscriber's CPU [s] (main thread, other threads), the window's wall time [s] and
+    its start and end [ns, wall clock]; both processes are stopped."""
+    sim = NodeProcess(entry_script("justin_sim", "sim_node"),
+                      ["--ros-args", "-p", "mode:=realtime", "-p", "publish_rate:=1000.0"],
+                      log_path=logs / "sim.log")
+    try:
+        graph.wait_for_node("/justin_sim", 30.0, sim)
+        graph.spin_until(subscribed, 30.0, f"{subscriber.script.name} to subscribe")
+        graph.spin_for(1.0)
+        c0, t0, w0 = cpu_seconds(subscriber.proc.pid), time.monotonic(), time.time_ns()
+        sent, next_t = 0, time.monotonic()
+        while time.monotonic() - t0 < seconds:
+            for pub, msg in pubs.values():
+                pub.publish(msg)
+            sent += 1
+            next_t += 0.001
+            graph.executor.spin_once(timeout_sec=max(0.0, next_t - time.monotonic()))
+        wall, w1 = time.monotonic() - t0, time.time_ns()
+        cpu_main, cpu_other = (b - a for a, b in zip(c0, cpu_seconds(subscriber.proc.pid)))
+        graph.spin_for(1.0)
+    finally:
+        subscriber.stop()
+        sim.stop()
+    return {"main": cpu_main, "other": cpu_other, "wall": wall, "sent": sent, "w0": w0, "w1": w1}
 
 
 def main() -> None:
@@ -56,49 +106,30 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=10.0, help="recording window [s]")
     args = parser.parse_args()
     isolate_dds()
-    import interface_samples as samples
-    from geometry_msgs.msg import TwistStamped
-    from sensor_msgs.msg import JointState
-    from wbc_msgs.msg import HierarchyState, StorageFunctions
+    from wbc_controller.recorder_node import DEFAULT_TOPICS
 
     graph = TestGraph("bench_recorder")
-    pubs = {
-        "/joint_effort_command": (graph.node.create_publisher(JointState, "/joint_effort_command", 100),
-                                  JointState(name=[f"j{i}" for i in range(17)], effort=[0.0] * 17)),
-        "/cmd_vel": (graph.node.create_publisher(TwistStamped, "/cmd_vel", 100), TwistStamped()),
-        "/storage_functions": (graph.node.create_publisher(StorageFunctions, "/storage_functions", 100),
-                               samples.storage_functions()),
-        "/hierarchy_state": (graph.node.create_publisher(HierarchyState, "/hierarchy_state", 100),
-                             samples.hierarchy_state()),
-    }
+    pubs = _publishers(graph)
+    floors = {}
     with tempfile.TemporaryDirectory() as tmp:
         logs = Path(tmp)
-        sim = NodeProcess(entry_script("justin_sim", "sim_node"),
-                          ["--ros-args", "-p", "mode:=realtime", "-p", "publish_rate:=1000.0"],
-                          log_path=logs / "sim.log")
         rec = NodeProcess(entry_script("wbc_controller", "recorder"),
                           ["--ros-args", "-p", f"output_dir:={tmp}", "-p", "run:=bench"], log_path=logs / "rec.log")
-        try:
-            graph.wait_for_node("/justin_sim", 30.0, sim)
-            graph.wait_for_node("/recorder", 30.0, rec)
-            graph.spin_until(lambda: all(p.get_subscription_count() for p, _ in pubs.values()), 20.0, "recorder")
-            graph.spin_for(1.0)
-            c0, t0, w0 = cpu_seconds(rec.proc.pid), time.monotonic(), time.time_ns()
-            sent, next_t = 0, time.monotonic()
-            while time.monotonic() - t0 < args.seconds:
-                for pub, msg in pubs.values():
-                    pub.publish(msg)
-                sent += 1
-                next_t += 0.001
-                graph.executor.spin_once(timeout_sec=max(0.0, next_t - time.monotonic()))
-            wall, w1 = time.monotonic() - t0, time.time_ns()
-            cpu_main, cpu_dds = (b - a for a, b in zip(c0, cpu_seconds(rec.proc.pid)))
-            graph.spin_for(1.0)
-        finally:
-            rec.stop()
-            sim.stop()
+        graph.wait_for_node("/recorder", 30.0, rec)
+        run = run_load(graph, pubs, logs, rec, lambda: all(p.get_subscription_count() for p, _ in pubs.values()),
+                       args.seconds)
         out = rec.output()
-        in_window = messages_between(Path(tmp), w0, w1)
+        in_window = messages_between(Path(tmp), run["w0"], run["w1"])
+        for mode in ("never", "discard"):
+            floor = NodeProcess(Path(__file__).resolve().parent / "dds_receive_floor.py", [mode],
+                                log_path=logs / f"floor_{mode}.log")
+            graph.wait_for_node("/dds_receive_floor", 30.0, floor)
+            floors[mode] = run_load(graph, pubs, logs, floor,
+                                    lambda f=floor: f.output().count("subscribed /") == len(DEFAULT_TOPICS), args.seconds)
+            taken = re.search(r"^taken (\d+)", floor.output(), flags=re.M)
+            floors[mode]["taken"] = int(taken.group(1)) if taken else None
+    graph.close()
+    cpu_main, cpu_dds, wall, sent = run["main"], run["other"], run["wall"], run["sent"]
     rows = re.findall(r"^(/\S+)\s+(\S+)\s+(\d+)\s+(\d+)", out, flags=re.M)
     total = sum(int(r[2]) for r in rows)
     dropped = sum(int(r[3]) for r in rows)
@@ -114,6 +145,11 @@ def main() -> None:
     print(f"{'  Python thread (take, write, loop)':<44} {100 * cpu_main / wall:>12.1f}")
     print(f"{'  DDS threads (receive, events)':<44} {100 * cpu_dds / wall:>12.1f}")
     print(f"{'recorder CPU per message [us]':<44} {1e6 * (cpu_main + cpu_dds) / max(in_window, 1):>12.1f}")
+    print("same load, a process that records nothing (dds_receive_floor.py):")
+    never, discard = floors["never"], floors["discard"]
+    print(f"{'  never taken: CPU [% of one core]':<44} {100 * (never['main'] + never['other']) / never['wall']:>12.1f}")
+    print(f"{'  taken and dropped: CPU [% of one core]':<44} {100 * (discard['main'] + discard['other']) / discard['wall']:>12.1f}")
+    print(f"{'  taken and dropped: messages (whole run)':<44} {discard['taken'] or 0:>12}")
     print(f"  {'topic':<32} {'type':<36} {'recorded':>8} {'dropped':>7} {'published':>9}")
     for topic, msgtype, count, drop in rows:
         print(f"  {topic:<32} {msgtype:<36} {count:>8} {drop:>7} {sent if topic in pubs else '':>9}")

@@ -65,6 +65,9 @@ ROWS = [
     # the CPU share holds for the rate reached: a slowed sim node publishes fewer (7300/s at a full 1 kHz)
     ("bench_recorder.py", r"messages/s recorded in the window\s+(\S+)", "recorder: messages recorded", "per s", "7300"),
     ("bench_recorder.py", r"recorder CPU per message \[us\]\s+(\S+)", "recorder CPU per message", "us", "< 13.7"),
+    # the same load on a process that records nothing: what Fast DDS alone costs (the floor under the < 10 %)
+    ("bench_recorder.py", r"never taken: CPU \[% of one core\]\s+(\S+)", "same topics, never taken (Fast DDS alone)", "% core", ""),
+    ("bench_recorder.py", r"taken and dropped: CPU \[% of one core\]\s+(\S+)", "same topics, taken and dropped", "% core", ""),
 ]
 
 
