@@ -1,7 +1,8 @@
 """The per-cycle fast paths of the task library equal the reference formulations they replace.
 
 * Diagonal-stiffness double diagonalization (3.23) == the generalized-eigenproblem form.
-* Manipulability (3.55)-(3.57): the column-slice path == the general coupling-map path.
+* Manipulability (3.55)-(3.57): the column-slice path == the general coupling-map path; the
+  torque-only evaluation (no row where inactive) == the full one wherever the task acts.
 * Cartesian potential: the closed form -f e - f^2 / (2 k) == the piecewise saturated quadratic.
 * Every evaluation is frozen and hands out read-only arrays.
 """
@@ -67,6 +68,31 @@ def test_manipulability_column_slice_path_equals_general_path(justin):
         m2, g2 = ref.gradient(st)
         assert m1 == pytest.approx(m2, rel=1e-12)
         assert np.allclose(g1, g2, rtol=1e-10, atol=1e-12 * np.max(np.abs(g2)))
+
+
+def test_manipulability_without_the_inactive_row_changes_no_torque(justin):
+    """jacobian_if_inactive=False: below the threshold the evaluation is the full one; above it the
+    force, torque and activation are zero as in the full one, x = m_kin exact, the row zero."""
+    rng = np.random.default_rng(43)
+    seen = {True: 0, False: 0}
+    for _ in range(40):
+        st = justin.state(justin.random_configuration(rng), rng.normal(size=justin.nv))
+        m = Manipulability(justin, "left_tcp", "left_arm", 1.0, 100.0).measure(st)
+        task = Manipulability(justin, "left_tcp", "left_arm", m * rng.choice([0.8, 1.25]), 100.0)  # both cases
+        full, lean = task.evaluate(st), task.evaluate(st, jacobian_if_inactive=False)
+        active = bool(full.activation[0])
+        seen[active] += 1
+        assert lean.x[0] == pytest.approx(full.x[0], rel=1e-12) and lean.x[0] == pytest.approx(m, rel=1e-9)
+        assert np.array_equal(lean.tau, full.tau) and np.array_equal(lean.F, full.F)
+        assert np.array_equal(lean.activation, full.activation)
+        assert lean.potential == full.potential and lean.error_norm == full.error_norm
+        if active:
+            assert np.array_equal(lean.J, full.J) and np.array_equal(lean.D, full.D)
+        else:
+            assert not np.any(lean.J) and not np.any(lean.x_dot) and not np.any(full.tau)
+            assert np.any(full.J)  # the full evaluation still hands out the gradient row
+            assert not lean.J.flags.writeable and not lean.tau.flags.writeable
+    assert seen[True] > 5 and seen[False] > 5
 
 
 def test_cartesian_potential_closed_form_equals_piecewise_definition():

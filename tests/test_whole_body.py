@@ -454,3 +454,35 @@ def test_keyvalue_parameters_are_read_as_numbers_in_every_float_notation():
         task["parameters"] = [{"key": "tcp_x", "value": bad}]
         with pytest.raises(HierarchySpecError, match=re.escape(f"levels[0].tasks[0].parameters.tcp_x: {problem}")):
             spec_from_mapping({"name": "kv", "levels": [{"tasks": [task]}]})
+
+
+def test_cycles_without_reports_command_the_same_torques():
+    """report=False evaluates only what the torques need (no storages; the manipulability tasks skip
+    their row where inactive): the commands equal those of reporting cycles, one arm's manipulability
+    task active (threshold above its m_kin), the other's not."""
+    import yaml
+
+    raw = yaml.safe_load(DEFAULT.read_text())
+    for task in raw["levels"][-1]["tasks"]:
+        if task["name"] == "left_arm_singularity":
+            task["parameters"]["threshold"] = 0.5  # m_kin ~0.07 at this pose: active
+    spec = spec_from_mapping(raw)
+    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml")
+    ctls = [WholeBodyController(config, spec) for _ in range(2)]
+    rng = np.random.default_rng(7)
+    y0 = ctls[0].robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "left_arm_2": 0.4, "right_arm_2": -0.4,
+                                         "left_arm_4": 1.0, "right_arm_4": -1.0})
+    phase = rng.uniform(0.0, 2.0 * np.pi, y0.size)
+    for k in range(40):
+        if k == 5:
+            for ctl in ctls:
+                task = ctl.cartesian_tasks()["right_tcp"]
+                task.set_target(pin.SE3(task.target.rotation, task.target.translation + np.array([0.05, 0.0, 0.02])))
+        t = 0.001 * k
+        y, y_dot = y0 + 0.02 * np.sin(3.0 * t + phase), 0.06 * np.cos(3.0 * t + phase)
+        full, lean = ctls[0].compute(y, y_dot, t, 0.001, report=True), ctls[1].compute(y, y_dot, t, 0.001, report=False)
+        assert np.allclose(list(lean.torques.values()), list(full.torques.values()), rtol=0.0, atol=1e-10)
+        assert np.allclose(lean.base_twist, full.base_twist, rtol=0.0, atol=1e-12)
+    acts = {r.name: r.activation for r in full.tasks}
+    assert acts["left_arm_singularity"] == 1.0 and acts["right_arm_singularity"] == 0.0
+    assert max(abs(v) for v in full.torques.values()) > 1.0  # the step: real torques compared

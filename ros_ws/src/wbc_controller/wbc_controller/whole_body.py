@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -225,9 +226,14 @@ class _Active:
     cartesian: dict[str, CartesianImpedance] = field(default_factory=dict)  # the Cartesian tasks by name
     n_tasks: int = field(default=0, init=False)  # number of distinct task names
     payloads: tuple = field(default=(), init=False)  # (frame, mass, com) of the held tools (payload_* parameters)
+    # per level, the tasks' evaluate for a cycle that needs only torques: the manipulability tasks skip
+    # their gradient row where they are inactive (no force, activation 0: no level uses that row)
+    torque_evaluators: list = field(default_factory=list, init=False)
 
     def __post_init__(self) -> None:
         self.cartesian = {t.name: o for lvl in self.levels for t, o in lvl if isinstance(o, CartesianImpedance)}
+        self.torque_evaluators = [[partial(o.evaluate, jacobian_if_inactive=False) if isinstance(o, Manipulability)
+                                   else o.evaluate for _, o in lvl] for lvl in self.levels]
         payloads = []
         for lvl in self.levels:
             for t, _ in lvl:
@@ -429,9 +435,13 @@ class WholeBodyController:
         ``storages`` is a list of (kinetic, potential, rate or None) per level; with
         ``storages=False`` the kinetic parts of the projector stack are skipped (None).
         """
-        evals = [[obj.evaluate(state) for _, obj in tasks] for tasks in active.levels]
+        multi_level = self.config.formulation == "multi_level"
+        if storages or multi_level:  # the storages read every row's J (and multi_level differentiates J)
+            evals = [[obj.evaluate(state) for _, obj in tasks] for tasks in active.levels]
+        else:
+            evals = [[evaluate(state) for evaluate in tasks] for tasks in active.torque_evaluators]
         potentials = [sum(e.potential for e in level) for level in evals]
-        if self.config.formulation == "multi_level":
+        if multi_level:
             return (*self._combine_multi_level(active, state, evals, dt), evals)
         last = len(evals) - 1
         levels = [self._level(level, active.spec.levels[i].name, i == last) for i, level in enumerate(evals)]

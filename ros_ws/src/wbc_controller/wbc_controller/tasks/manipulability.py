@@ -61,7 +61,8 @@ class Manipulability(Task):
         # constant (read-only) K and activation of the active / inactive case
         self._K_active, self._zero11 = np.array([[2.0 * self.k]]), np.zeros((1, 1))
         self._one, self._zero = np.ones(1), np.zeros(1)
-        for a in (self._K_active, self._zero11, self._one, self._zero):
+        self._zero_row, self._zero_tau = np.zeros((1, robot.nv)), np.zeros(robot.nv)
+        for a in (self._K_active, self._zero11, self._one, self._zero, self._zero_row, self._zero_tau):
             a.setflags(write=False)
         npin = robot.model.nv
         self._suffix = np.tril(np.ones((npin, npin)), -1)  # (R @ suffix)[:, b] = sum_{j > b} R[:, j]
@@ -90,15 +91,24 @@ class Manipulability(Task):
         (one constant (6, 36) matrix X on the column-wise outer products) and the suffix sums
         as one product with a constant strictly triangular matrix.
         """
+        f = self._factor(state)
+        return (0.0, np.zeros(self.robot.nv)) if f is None else (f[3], self._gradient(*f))
+
+    def _factor(self, state: RobotState):
+        """(J (6, n_pin), its columns Jc (6, k), the Cholesky factorization of Jc Jc^T, m_kin > 0),
+        or None where m_kin = 0 (singular)."""
         Jp = pin.getJointJacobian(self.robot.model, state.data, self.joint_id, WORLD)  # (6, n_pin)
         pc = self._pin_cols
         Jc = Jp.dot(self._S_cols) if pc is None else Jp[:, pc]  # (6, k)
         llt = eigenpy.LLT(Jc.dot(Jc.T))
         if llt.info() != _SUCCESS:
-            return 0.0, np.zeros(self.robot.nv)  # singular: m_kin = 0
+            return None
         m = math.prod(llt.matrixL().diagonal().tolist())  # sqrt(det A) = prod(diag(L))
-        if m <= 0.0:
-            return 0.0, np.zeros(self.robot.nv)
+        return (Jp, Jc, llt, m) if m > 0.0 else None
+
+    def _gradient(self, Jp: np.ndarray, Jc: np.ndarray, llt, m: float) -> np.ndarray:
+        """dm_kin/dy (n,) from the factorization of ``_factor`` (see ``gradient``)."""
+        pc = self._pin_cols
         Bc = llt.solve(Jc)  # (J J^T)^-1 J, (6, k)
         if pc is None:
             Bp = Bc.dot(self._S_cols.T)  # (6, n_pin)
@@ -108,10 +118,20 @@ class Manipulability(Task):
             R = _CROSS_STAR.dot((Jc[:, None, :] * Bc[None, :, :]).reshape(36, -1))  # (6, k)
             Rs = R.dot(self._suffix_cols)
         g_pin = _ONES6.dot(Jp * Rs)  # J_b . sum_{j>b} R_j (column sums)
-        return m, (m * g_pin).dot(self.robot.S)
+        return (m * g_pin).dot(self.robot.S)
 
-    def evaluate(self, state: RobotState) -> TaskEvaluation:
-        m, grad_m = self.gradient(state)
+    def evaluate(self, state: RobotState, jacobian_if_inactive: bool = True) -> TaskEvaluation:
+        """The task at ``state``. ``jacobian_if_inactive=False``: above the threshold, where the task
+        has no force and no activation, its row is not computed (about half the cost): J and x_dot
+        are zero, x = m_kin is exact. Nothing of an inactive row acts: its torque is zero and a
+        hierarchy skips rows of activation 0 (for a controller that needs only the torques)."""
+        f = self._factor(state)
+        if f is None:
+            m, grad_m = 0.0, np.zeros(self.robot.nv)
+        elif not jacobian_if_inactive and f[3] >= self.m0:
+            return self._inactive(f[3])
+        else:
+            m, grad_m = f[3], self._gradient(*f)
         active = m < self.m0
         Jm = grad_m[None, :]  # (1, n), reported also when inactive (for the hierarchy)
         e = min(m - self.m0, 0.0)
@@ -137,6 +157,13 @@ class Manipulability(Task):
         Jm.setflags(write=False)
         tau.setflags(write=False)
         return new_evaluation(self.name, x, Jm, x_dot, Fa, tau, self.k * e * e, abs(e), K, D, act)
+
+    def _inactive(self, m: float) -> TaskEvaluation:
+        """The evaluation above the threshold without the row: x = m, J = 0, x_dot = F = tau = 0."""
+        x = np.array([m])
+        x.setflags(write=False)
+        z = self._zero
+        return new_evaluation(self.name, x, self._zero_row, z, z, self._zero_tau, 0.0, 0.0, self._zero11, self._zero11, z)
 
 
 def _cross_star() -> np.ndarray:
