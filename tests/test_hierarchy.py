@@ -229,6 +229,25 @@ def test_a_unilateral_level_with_no_active_rows_claims_nothing():
         np.testing.assert_allclose(with_empty, task.tau, atol=1e-12)  # nothing above: unprojected
 
 
+def test_an_empty_level_between_two_others_changes_nothing():
+    """A (0, n) level inside the stack (the extended fields with no pair inside d0): every projector type
+    gives the torques of the stack without it, and the projector below it is the one above it."""
+    rng = np.random.default_rng(8)
+    n = 7
+    A = rng.normal(size=(n, n))
+    M = A @ A.T + n * np.eye(n)
+    top, low = (HierarchyLevel(J=rng.normal(size=(m, n)), tau=rng.normal(size=n)) for m in (3, 2))
+    last = HierarchyLevel(J=np.eye(n), tau=rng.normal(size=n))
+    empty = HierarchyLevel(J=np.zeros((0, n)), tau=np.zeros(n), activation=np.zeros(0))
+    for kind in ("augmented_dynamic", "successive_static", "augmented_acceleration", "successive_dynamic"):
+        hier = TaskHierarchy(kind, compute_projectors=True)
+        ref, got = hier.evaluate([top, low, last], M), hier.evaluate([top, empty, low, last], M)
+        np.testing.assert_allclose(got.tau, ref.tau, rtol=1e-12, atol=1e-12)
+        np.testing.assert_allclose(got.tau_projected[[0, 2, 3]], ref.tau_projected, atol=1e-12)
+        np.testing.assert_allclose(got.projectors[2], got.projectors[1], atol=1e-12)
+        assert got.activations[1].shape == (0,)
+
+
 def test_given_cholesky_factor_and_skipped_ratios_change_nothing():
     """evaluate(M_factor=(L, M^-1)) equals factorizing M itself; ratios=False only drops the ratios."""
     model, frames, _ = h.load_robot(allow_sample=True)

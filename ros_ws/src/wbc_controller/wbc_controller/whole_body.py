@@ -417,6 +417,8 @@ class WholeBodyController:
         """One hierarchy level from its tasks' evaluations (stacked rows, summed torques); the task
         library hands out validated read-only arrays, so no second validation (non-finite results
         are caught at the end of the cycle).  The last level is never projected: no activation."""
+        if not any(e.J.shape[0] for e in evals):  # no rows (no pair inside d0, no obstacle near): tau = J^T F = 0
+            return HierarchyLevel.trusted(evals[0].J, evals[0].tau, None if last else ones(0), name)
         acts = [] if last else [e.activation for e in evals]
         # None: every row fully active (no activation, or the shared read-only ones() of the tasks)
         a = None

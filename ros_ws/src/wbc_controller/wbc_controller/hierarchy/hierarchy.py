@@ -342,6 +342,12 @@ class TaskHierarchy:
         activations = []
         for i in range(r - 1):
             lv = levels[i]
+            if lv.J.shape[0] == 0:  # no rows (e.g. no pair inside d0): it claims nothing, the filter stays
+                activations.append(ones(0))
+                F[i + 1] = X[i + 1] if T is None else T @ X[i + 1]
+                if projectors is not None:
+                    projectors.append(self._projector(T, n, tau_in, tau_out))
+                continue
             Jt = Jt_all[offsets[i] : offsets[i + 1]]
             row_norms = norms_all[offsets[i] : offsets[i + 1]]
             Jh = Jt  # successive: the level's own rows (4.6)
