@@ -38,6 +38,8 @@ from .errors import (
     UnknownProjectorType,
 )
 
+_all = np.logical_and.reduce  # = ndarray.all() without its Python-level wrapper (~1.3 us a call)
+
 try:  # eigenpy (a Pinocchio dependency) factorizes and inverts ~2x faster than numpy here
     import eigenpy as _eigenpy
 except ImportError:  # pragma: no cover
@@ -263,7 +265,7 @@ class TaskHierarchy:
             G = Jh @ Jh.T
             if _eigenpy is not None:
                 llt = _eigenpy.LLT(G)
-                if llt.info() == _SUCCESS and (llt.matrixL().diagonal() >= thr * row_norms).all():
+                if llt.info() == _SUCCESS and _all(llt.matrixL().diagonal() >= thr * row_norms):
                     return Jh.T, None, llt.solve(Jh)
             else:
                 try:
@@ -333,7 +335,7 @@ class TaskHierarchy:
             # transformed Jacobians J~ = J L^-T of all levels but the last, in one product
             Jstack = np.concatenate([lv.J for lv in levels[:-1]])  # every J is (m_i, n)
             Jt_all = Jstack if Jmap is None else Jstack @ Jmap
-            norms_all = np.sqrt(np.einsum("ij,ij->i", Jt_all, Jt_all))
+            norms_all = np.sqrt((Jt_all * Jt_all).dot(ones(n)))  # row norms (einsum's wrapper costs ~1.3 us more)
             offsets = [0]
             for lv in levels[:-1]:
                 offsets.append(offsets[-1] + lv.dim)
