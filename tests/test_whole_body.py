@@ -457,9 +457,9 @@ def test_keyvalue_parameters_are_read_as_numbers_in_every_float_notation():
 
 
 def test_cycles_without_reports_command_the_same_torques():
-    """report=False evaluates only what the torques need (no storages; the manipulability tasks skip
-    their row where inactive): the commands equal those of reporting cycles, one arm's manipulability
-    task active (threshold above its m_kin), the other's not."""
+    """report=False evaluates only what the torques need (no storages, not even the base's; the
+    manipulability tasks skip their row where inactive): the commands equal those of reporting
+    cycles, one arm's manipulability task active (threshold above its m_kin), the other's not."""
     import yaml
 
     raw = yaml.safe_load(DEFAULT.read_text())
@@ -483,6 +483,7 @@ def test_cycles_without_reports_command_the_same_torques():
         full, lean = ctls[0].compute(y, y_dot, t, 0.001, report=True), ctls[1].compute(y, y_dot, t, 0.001, report=False)
         assert np.allclose(list(lean.torques.values()), list(full.torques.values()), rtol=0.0, atol=1e-10)
         assert np.allclose(lean.base_twist, full.base_twist, rtol=0.0, atol=1e-12)
+        assert lean.mobile_base is None and math.isfinite(full.mobile_base.storage)  # (5.21) only when reporting
     acts = {r.name: r.activation for r in full.tasks}
     assert acts["left_arm_singularity"] == 1.0 and acts["right_arm_singularity"] == 0.0
     assert max(abs(v) for v in full.torques.values()) > 1.0  # the step: real torques compared

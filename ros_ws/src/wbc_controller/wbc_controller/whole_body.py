@@ -209,7 +209,7 @@ class ControlOutput:
     base_twist: tuple[float, float, float]  # (vx [m/s], vy [m/s], wz [rad/s]) in the base frame
     tasks: tuple[TaskReport, ...]
     levels: tuple[LevelStorageReport, ...]
-    mobile_base: LevelStorageReport
+    mobile_base: LevelStorageReport | None  # None from a cycle without reports
     tool_poses: dict[str, pin.SE3]  # Cartesian task name -> world pose of its frame
     tool_wrenches: dict[str, np.ndarray]  # Cartesian task name -> commanded (6,) in the tool frame
     transition_progress: float
@@ -497,8 +497,9 @@ class WholeBodyController:
         """One control cycle at time ``t`` [s] with period ``dt`` [s]. Raises NonFiniteOutput.
 
         ``report=False`` skips what only a publisher needs -- per-level storages, task reports, TCP
-        poses and wrenches (empty then): a node that publishes them at a decimated rate computes
-        them only in the cycles it publishes.
+        poses and wrenches (empty then), the mobile-base storage (None then) and the rows of inactive
+        manipulability tasks: a node that publishes them at a decimated rate computes them only in
+        the cycles it publishes.
         """
         blending = self._blend is not None and self._previous is not None
         progress = self._blend.value(t) if blending else 1.0
@@ -522,7 +523,8 @@ class WholeBodyController:
                 tau_h = (1.0 - progress) * old + progress * tau_h
         V_total = float(sum(V for _, V, _ in level_storages))
         tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
-        out = self.admittance.update(state.M_physical, state.C_physical, state.g, y_dot, tau_h, V_total, self._D_qq_law, dt)
+        out = self.admittance.update(state.M_physical, state.C_physical, state.g, y_dot, tau_h, V_total, self._D_qq_law, dt,
+                                     storage=report)
         tau_q = out.tau_q
         if self._D_friction is not None:  # the joints' viscous friction, compensated like gravity
             tau_q = tau_q + self._D_friction.dot(state.y_dot[N_BASE:])
@@ -538,13 +540,13 @@ class WholeBodyController:
         # the clipped torques and the limited twist are bounded: their sum is finite unless one is NaN/Inf
         if not math.isfinite(sum(tau_l) + sum(twist)):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
-        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, t, rate=out.storage_rate)
         torques = dict(zip(self.motor_joints, tau_l))
-        if not report:  # = ControlOutput(torques, twist, (), (), mobile, {}, {}, progress, saturated), cheaper
+        if not report:  # = ControlOutput(torques, twist, (), (), None, {}, {}, progress, saturated), cheaper
             out = _new(ControlOutput)
-            out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=mobile, tool_poses={},
+            out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=None, tool_poses={},
                                 tool_wrenches={}, transition_progress=progress, saturated=saturated, leg_lengths=legs)
             return out
+        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, t, rate=out.storage_rate)
         out = self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
         out.leg_lengths.update(legs)
         return out

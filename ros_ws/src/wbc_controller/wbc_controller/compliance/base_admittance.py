@@ -17,6 +17,7 @@ Coordinates: y = (r, q) with the n_r = 3 planar base coordinates r = (x [m], y [
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -202,12 +203,14 @@ class AdmittanceImpedanceController:
         D_qq: np.ndarray,
         dt: float,
         tau_r_ext=None,
+        storage: bool = True,
     ) -> AdmittanceControlOutput:
         """Compute the upper-body torques, then advance the admittance by ``dt`` [s].
 
         ``M``, ``C`` (n, n), ``g`` (n,) in y = (r, q); ``y_dot`` (n,) measured; ``tau_imp`` (n,) from
         (5.10) (e.g. :func:`impedance_torque`, summed over tasks); ``D_qq`` (n_q, n_q) upper-body
         damping (5.11); ``tau_r_ext`` measured base wrench (zero if the base has no sensor).
+        ``storage=False`` skips (5.21), (5.22): storage, kinetic and storage_rate are NaN then.
         """
         n_r = N_BASE
         if not dt > 0:
@@ -227,8 +230,11 @@ class AdmittanceImpedanceController:
         if comp is None:
             comp = np.zeros(y_dot.size - n_r)
         tau_q = tau_imp[n_r:] - D_qq @ q_dot + comp  # (5.11)-(5.13)
-        kin = 0.5 * (r_dot @ self._M_adm @ r_dot + q_dot @ M[n_r:, n_r:] @ q_dot)  # (5.21)
-        rate = -(r_dot @ self._D_adm @ r_dot + q_dot @ D_qq @ q_dot)  # (5.22), tau_ext = 0
+        if storage:
+            kin = 0.5 * (r_dot @ self._M_adm @ r_dot + q_dot @ M[n_r:, n_r:] @ q_dot)  # (5.21)
+            rate = -(r_dot @ self._D_adm @ r_dot + q_dot @ D_qq @ q_dot)  # (5.22), tau_ext = 0
+        else:
+            kin = rate = math.nan
         adm._advance(r_ddot, dt)
         for a in (r_ddot, comp, tau_q):
             a.setflags(write=False)
