@@ -81,20 +81,22 @@ def _collisions(pair_index, distance, points, direction, n_checked) -> Collision
     return cd
 
 
-_BASE_INERTIA: list = [None, None]  # [the last base_inertia given, its validated array]
+_base_inertia_cache: tuple = (None, None)  # (the last base_inertia tuple given, its validated array)
 
 
 def _base_inertia(value, nb: int) -> np.ndarray:
     """``base_inertia`` as a read-only (nb,) array of finite values > 0; a controller passes the same
     tuple every cycle, which is validated once (the numpy checks cost ~15 us a cycle)."""
-    if value is _BASE_INERTIA[0] and _BASE_INERTIA[1].shape == (nb,):
-        return _BASE_INERTIA[1]
+    global _base_inertia_cache
+    key, cached = _base_inertia_cache  # one read: another thread may replace the pair, never half of it
+    if value is key and cached.shape == (nb,):
+        return cached
     m = np.array(value, dtype=float).reshape(-1)
     if nb == 0 or m.shape != (nb,) or not (np.all(np.isfinite(m)) and np.all(m > 0.0)):
         raise StateError(f"base_inertia: expected {nb} finite values > 0 for the planar base, got {value!r}")
     m.setflags(write=False)
     if isinstance(value, tuple) and all(type(v) in (float, int) for v in value):  # immutable: recognised by identity
-        _BASE_INERTIA[:] = [value, m]
+        _base_inertia_cache = (value, m)
     return m
 
 

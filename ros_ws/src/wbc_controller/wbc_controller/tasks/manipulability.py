@@ -133,7 +133,7 @@ class Manipulability(Task):
         else:
             m, grad_m = f[3], self._gradient(*f)
         active = m < self.m0
-        Jm = grad_m[None, :]  # (1, n), reported also when inactive (for the hierarchy)
+        Jm = grad_m[None, :]  # (1, n), also when inactive (the lean evaluation above leaves it out)
         e = min(m - self.m0, 0.0)
         f = -2.0 * self.k * e  # -dV/dm (3.56)
         if active:
