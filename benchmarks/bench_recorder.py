@@ -72,15 +72,17 @@ def _publishers(graph):
     }
 
 
-def run_load(graph, pubs, logs: Path, subscriber: NodeProcess, subscribed, seconds: float) -> dict:
+def run_load(graph, pubs, logs: Path, subscriber: NodeProcess, node_name: str, subscribed, seconds: float) -> dict:
     """The simulator in real time plus the controller topics at 1 kHz from this process, with
-    ``subscriber`` (a started process) listening; ``subscribed()`` says when it has every topic.
-    Returns the subscriber's CPU [s] (main thread, other threads), the window's wall time [s] and
-    its start and end [ns, wall clock]; both processes are stopped."""
-    sim = NodeProcess(entry_script("justin_sim", "sim_node"),
-                      ["--ros-args", "-p", "mode:=realtime", "-p", "publish_rate:=1000.0"],
-                      log_path=logs / "sim.log")
+    ``subscriber`` (a started process, node ``node_name``) listening; ``subscribed()`` says when it
+    has every topic. Returns the subscriber's CPU [s] (main thread, other threads), the window's wall
+    time [s] and its start and end [ns, wall clock]; both processes are stopped, also on errors."""
+    sim = None
     try:
+        graph.wait_for_node(node_name, 30.0, subscriber)
+        sim = NodeProcess(entry_script("justin_sim", "sim_node"),
+                          ["--ros-args", "-p", "mode:=realtime", "-p", "publish_rate:=1000.0"],
+                          log_path=logs / "sim.log")
         graph.wait_for_node("/justin_sim", 30.0, sim)
         graph.spin_until(subscribed, 30.0, f"{subscriber.script.name} to subscribe")
         graph.spin_for(1.0)
@@ -97,7 +99,8 @@ def run_load(graph, pubs, logs: Path, subscriber: NodeProcess, subscribed, secon
         graph.spin_for(1.0)
     finally:
         subscriber.stop()
-        sim.stop()
+        if sim is not None:
+            sim.stop()
     return {"main": cpu_main, "other": cpu_other, "wall": wall, "sent": sent, "w0": w0, "w1": w1}
 
 
@@ -115,16 +118,14 @@ def main() -> None:
         logs = Path(tmp)
         rec = NodeProcess(entry_script("wbc_controller", "recorder"),
                           ["--ros-args", "-p", f"output_dir:={tmp}", "-p", "run:=bench"], log_path=logs / "rec.log")
-        graph.wait_for_node("/recorder", 30.0, rec)
-        run = run_load(graph, pubs, logs, rec, lambda: all(p.get_subscription_count() for p, _ in pubs.values()),
-                       args.seconds)
+        run = run_load(graph, pubs, logs, rec, "/recorder",
+                       lambda: all(p.get_subscription_count() for p, _ in pubs.values()), args.seconds)
         out = rec.output()
         in_window = messages_between(Path(tmp), run["w0"], run["w1"])
         for mode in ("never", "discard"):
             floor = NodeProcess(Path(__file__).resolve().parent / "dds_receive_floor.py", [mode],
                                 log_path=logs / f"floor_{mode}.log")
-            graph.wait_for_node("/dds_receive_floor", 30.0, floor)
-            floors[mode] = run_load(graph, pubs, logs, floor,
+            floors[mode] = run_load(graph, pubs, logs, floor, "/dds_receive_floor",
                                     lambda f=floor: f.output().count("subscribed /") == len(DEFAULT_TOPICS), args.seconds)
             taken = re.search(r"^taken (\d+)", floor.output(), flags=re.M)
             floors[mode]["taken"] = int(taken.group(1)) if taken else None
