@@ -24,6 +24,7 @@ SLOW_CYCLE = 0.08  # [s], > state_timeout (0.05 s in config/controller.yaml)
 def node():
     import rclpy
     from rclpy.context import Context
+    from rclpy.experimental import EventsExecutor
     from wbc_controller.controller_node import ControllerNode
 
     isolate_dds()
@@ -33,9 +34,12 @@ def node():
                                       "-p", f"hierarchy_file:={REPO_ROOT / 'config/hierarchies/justin_default.yaml'}",
                                       "-p", f"environment_file:={REPO_ROOT / 'config/environment.yaml'}"])
     n = ControllerNode(context=context)
+    executor = EventsExecutor(context=context)  # as the node's main(): a state's cycle is a task queued on it
+    executor.add_node(n)
     try:
         yield n
     finally:
+        executor.shutdown()
         n.destroy_node()
         rclpy.shutdown(context=context)
 
@@ -61,6 +65,29 @@ def _feed_state(node, stamp_ns: int) -> None:
     js, od = _state_messages(stamp_ns)
     node._on_odom(serialize_message(od))
     node._on_joint_states(serialize_message(js))
+    _run_cycle(node)
+
+
+def _run_cycle(node) -> None:
+    """Spin the node's executor until the cycle queued for the state fed is done."""
+    assert node._cycle_task is not None, "no cycle was queued"
+    node.executor.spin_until_future_complete(node._cycle_task, timeout_sec=10.0)
+    assert node._cycle_task.done(), "the queued cycle did not run within 10 s"
+    if node.failure is not None:
+        raise node.failure
+
+
+def test_an_exception_in_the_cycle_is_kept_for_main_not_left_in_the_executor(node, monkeypatch):
+    """rclpy 7.1.5's events executor crashes the process (SIGSEGV) on a task that raised."""
+
+    def broken(*_args, **_kwargs):
+        raise RuntimeError("a bug in compute")
+
+    monkeypatch.setattr(node.ctl, "compute", broken)
+    with pytest.raises(RuntimeError, match="a bug in compute"):
+        _feed_state(node, 1_000_000)  # spins the executor: the process is still here
+    assert node._cycle_task.done() and node._cycle_task.exception() is None
+    assert node._counts["cycles"] == 0
 
 
 def test_a_slow_cycle_does_not_trip_the_watchdog_but_missing_state_does(node, monkeypatch):
@@ -71,6 +98,8 @@ def test_a_slow_cycle_does_not_trip_the_watchdog_but_missing_state_does(node, mo
         return compute(*args, **kwargs)
 
     monkeypatch.setattr(node.ctl, "compute", slow)
+    for timer in node.timers:  # the test calls the watchdog itself, at chosen times
+        timer.cancel()
     _feed_state(node, 1_000_000)
     assert node._counts["cycles"] == 1
     node._watchdog()  # at once after the cycle: the state is SLOW_CYCLE old, but the next may be queued

@@ -182,6 +182,14 @@ def test_with_sim_time_the_watchdog_holds_when_the_simulator_stops(launch, graph
     sim = start_sim(launch, graph, "--ros-args", "-p", "mode:=realtime", "-p", "scene:=empty")
     ctl = start_controller(launch, graph, "-p", "use_sim_time:=true")
     graph.spin_until(lambda: len(cmds) > 200, 40.0, "commands on sim time")
+    # states come faster than the node computes (~1 kHz against a few hundred cycles/s): its timers must
+    # keep their period all the same (on rclpy's events executor they once waited behind the state stream)
+    t_flow = time.monotonic()
+    graph.spin_for(2.0)
+    flowing = [d[0] for d in diags if d[0] > t_flow]
+    gaps = np.diff([t_flow, *flowing, time.monotonic()])
+    print(f"diagnostics while states flow: {len(flowing)} in 2 s, largest gap {gaps.max():.3f} s")
+    assert len(flowing) >= 7 and gaps.max() < 0.4, gaps  # 4 Hz
     t_stop = time.monotonic()
     # the simulator stops: no state, no /clock. SIGINT, not SIGKILL: twice in full-suite runs, after a SIGKILL
     # nothing of the controller's (which had logged its hold) reached this process for over a second, as if

@@ -36,7 +36,8 @@ from geometry_msgs.msg import Point, PointStamped, PoseStamped, TwistStamped, Wr
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
-from rclpy.executors import ExternalShutdownException, SingleThreadedExecutor
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
@@ -153,6 +154,8 @@ class ControllerNode(Node):
         self._js: JointStateView | None = None
         self._odom: OdometryView | None = None
         self._done_stamp: float | None = None
+        self._cycle_task = None  # the queued cycle (rclpy Task), at most one
+        self.failure: Exception | None = None  # an exception of a queued cycle, for main() to raise
         self._last_state_wall = None
         self._last_y = None
         self._holding_reason = ""
@@ -203,7 +206,7 @@ class ControllerNode(Node):
             self._malformed("joint_states: lengths differ or non-finite values")
             return
         self._js = msg
-        self._try_cycle()
+        self._schedule_cycle()
 
     def _on_odom(self, raw: bytes) -> None:
         try:
@@ -216,11 +219,35 @@ class ControllerNode(Node):
             self._malformed("odom: non-finite values")
             return
         self._odom = msg
-        self._try_cycle()
+        self._schedule_cycle()
 
     def _malformed(self, reason: str) -> None:
         self._counts["malformed_states"] += 1
         self._last_rejection = reason
+
+    def _schedule_cycle(self) -> None:
+        """Queue one cycle behind the events already waiting, instead of computing in the callback.
+
+        The events executor queues one event per message. A node slower than the state stream (the
+        real-time simulator at 1 kHz) would otherwise compute once per pair of events while more
+        arrive, and the queue would grow without bound, its timers (watchdog, diagnostics) waiting
+        behind it. As a task at the queue's end, the cycle runs after the waiting events (each a
+        cheap store of the newest bytes) and the timers, and computes on the newest state.
+        """
+        if self._cycle_task is not None and not self._cycle_task.done():
+            return
+        js, odom = self._js, self._odom
+        if js is None or odom is None or (js.sec, js.nanosec) != (odom.sec, odom.nanosec):
+            return
+        self._cycle_task = self.executor.create_task(self._queued_cycle)
+
+    def _queued_cycle(self) -> None:
+        """The cycle as the executor's task. It never raises: rclpy 7.1.5's events executor crashes the
+        process (SIGSEGV) on a task that raised. The exception is kept for main(), which raises it."""
+        try:
+            self._try_cycle()
+        except Exception as err:  # handed on to main(), not swallowed
+            self.failure = err
 
     def _try_cycle(self) -> None:
         js, odom = self._js, self._odom
@@ -455,12 +482,14 @@ def main(args: list[str] | None = None) -> None:
     node = None
     try:
         node = ControllerNode()
-        # not rclpy's EventsExecutor: with states coming faster than the node computes (real-time sim at 1 kHz)
-        # it let the 4 Hz diagnostics timer wait up to 1 s; the watchdog's timer would wait the same way
-        executor = SingleThreadedExecutor()
+        # rclpy's C++ events executor: no Python wait set rebuilt for every message (~0.5 ms a round with this
+        # node's entities); the cycle is queued as a task (_schedule_cycle) so that its timers keep their period
+        executor = EventsExecutor()
         executor.add_node(node)
         while not stop.is_set():
             executor.spin_once(timeout_sec=0.1)
+            if node.failure is not None:
+                raise node.failure
     except ExternalShutdownException:
         pass
     except (ConfigError, HierarchySpecError) as err:
