@@ -45,6 +45,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from wbc_msgs.msg import CartesianTrajectory, HierarchyState, LevelStorage, StorageFunctions, TaskState
 from wbc_msgs.srv import SetHierarchy
 
+from .command_cdr import EffortCommandCdr, TwistStampedCdr
 from .cycle_times import CycleTimes
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
 from .model import ConfigError
@@ -169,6 +170,8 @@ class ControllerNode(Node):
 
         self.pub_cmd = self.create_publisher(JointState, "/joint_effort_command", 10)
         self.pub_twist = self.create_publisher(TwistStamped, "/cmd_vel", 10)
+        self._effort_cdr = EffortCommandCdr(self.ctl.motor_joints)
+        self._twist_cdr = TwistStampedCdr(self.base_frame)
         self.pub_storage = self.create_publisher(StorageFunctions, "/storage_functions", 10)
         self.pub_hier = self.create_publisher(HierarchyState, "/hierarchy_state", 10)
         self.pub_diag = self.create_publisher(DiagnosticArray, "/diagnostics", 10)
@@ -299,13 +302,11 @@ class ControllerNode(Node):
         self._cycle_end = time.monotonic()
 
     def _send(self, stamp: Time, torques: dict[str, float], twist) -> None:
-        tw = TwistStamped()
-        tw.header.stamp, tw.header.frame_id = stamp, self.base_frame
-        tw.twist.linear.x, tw.twist.linear.y, tw.twist.angular.z = (float(v) for v in twist)
-        self.pub_twist.publish(tw)  # before the efforts: the effort command releases a lockstep step
-        cmd = JointState(name=list(torques), effort=[float(v) for v in torques.values()])
-        cmd.header.stamp = stamp
-        self.pub_cmd.publish(cmd)
+        # serialized here (command_cdr): ~11 instead of ~80 us for rclpy's conversion of both messages
+        vx, vy, wz = twist
+        self.pub_twist.publish(self._twist_cdr(stamp.sec, stamp.nanosec, vx, vy, wz))
+        # the efforts after the twist: they release a lockstep simulator's step
+        self.pub_cmd.publish(self._effort_cdr(stamp.sec, stamp.nanosec, torques))
 
     def _send_hold(self, stamp: Time, y, y_dot) -> None:
         self._counts["holds"] += 1
