@@ -487,3 +487,25 @@ def test_cycles_without_reports_command_the_same_torques():
     acts = {r.name: r.activation for r in full.tasks}
     assert acts["left_arm_singularity"] == 1.0 and acts["right_arm_singularity"] == 0.0
     assert max(abs(v) for v in full.torques.values()) > 1.0  # the step: real torques compared
+
+
+def test_generalized_from_arrays_equals_the_named_form_for_any_name_order():
+    """The node's path (arrays in the message's name order, an index map kept per names tuple) gives
+    the y, y_dot of generalized(): shuffled names, unknown ones (skipped), missing ones (0), a
+    repeated one (the last wins), and a new names tuple after the first."""
+    ctl = WholeBodyController(ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml"), load_hierarchy(DEFAULT))
+    rng = np.random.default_rng(3)
+    motors = list(ctl.motor_joints)
+    base_pose, base_twist = (0.4, -0.2, 2.1), (0.3, 0.1, -0.5)
+    for trial in range(4):
+        names = [n for n in motors if rng.random() > 0.15] + ["head_pan", "not_a_joint"]
+        names.append(names[0])  # repeated: the last value counts
+        rng.shuffle(names)
+        names = tuple(names)
+        for _ in range(2):  # the second time with the kept map
+            pos, vel = rng.normal(size=len(names)), rng.normal(size=len(names))
+            y, y_dot = ctl.generalized_from_arrays(names, pos, vel, base_pose, base_twist)
+            y_ref, y_dot_ref = ctl.generalized(dict(zip(names, pos.tolist())), dict(zip(names, vel.tolist())),
+                                               base_pose, base_twist)
+            assert np.array_equal(y, y_ref) and np.array_equal(y_dot, y_dot_ref), trial
+    assert np.count_nonzero(y) < y.size  # some joints were missing: their 0 was compared too

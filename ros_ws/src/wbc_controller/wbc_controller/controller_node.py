@@ -204,7 +204,7 @@ class ControllerNode(Node):
             self._malformed(f"joint_states: {err}")
             return
         if len(msg.position) != len(msg.name) or len(msg.velocity) != len(msg.name) or not (
-            np.all(np.isfinite(msg.position)) and np.all(np.isfinite(msg.velocity))
+            np.isfinite(msg.position).all() and np.isfinite(msg.velocity).all()
         ):
             self._malformed("joint_states: lengths differ or non-finite values")
             return
@@ -217,8 +217,8 @@ class ControllerNode(Node):
         except CdrError as err:
             self._malformed(f"odom: {err}")
             return
-        if not (np.all(np.isfinite(msg.orientation)) and np.all(np.isfinite(msg.position))
-                and np.all(np.isfinite(msg.linear)) and np.all(np.isfinite(msg.angular))):
+        if not all(map(math.isfinite, (*msg.orientation.tolist(), *msg.position.tolist(), *msg.linear.tolist(),
+                                       *msg.angular.tolist()))):
             self._malformed("odom: non-finite values")
             return
         self._odom = msg
@@ -268,10 +268,8 @@ class ControllerNode(Node):
         yaw = 2.0 * math.atan2(qz, qw)
         px, py, _ = odom.position.tolist()
         vx, vy, _ = odom.linear.tolist()
-        y, y_dot = self.ctl.generalized(
-            dict(zip(js.name, js.position.tolist())), dict(zip(js.name, js.velocity.tolist())),
-            (px, py, yaw), (vx, vy, float(odom.angular[2])),
-        )
+        y, y_dot = self.ctl.generalized_from_arrays(js.name, js.position, js.velocity, (px, py, yaw),
+                                                    (vx, vy, float(odom.angular[2])))
         self._last_y = y
         if self._estop:
             self._send_hold(stamp, y, y_dot)

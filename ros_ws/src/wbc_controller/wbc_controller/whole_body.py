@@ -265,6 +265,8 @@ class WholeBodyController:
         self.config = config
         self.robot = RobotModel.from_yaml(config.robot_yaml)
         self.motor_joints = tuple(self.robot.joint_names[N_BASE:])
+        self._base_map = self.robot.y_index_map(("base_x", "base_y", "base_yaw"))  # as in generalized()
+        self._names_map = None  # (names, k, i) of generalized_from_arrays
         self.tau_max = np.array([config.torque_limit.get(j, config.default_torque_limit) for j in self.motor_joints])
         self._neg_tau_max = -self.tau_max
         self.admittance = AdmittanceImpedanceController(
@@ -410,6 +412,24 @@ class WholeBodyController:
         vx, vy, wz = base_twist
         y_dot = self.robot.y_from_positions({**velocities, "base_x": c * vx - s * vy, "base_y": s * vx + c * vy,
                                              "base_yaw": wz})
+        return y, y_dot
+
+    def generalized_from_arrays(self, names: tuple[str, ...], position: np.ndarray, velocity: np.ndarray,
+                                base_pose: tuple[float, float, float], base_twist: tuple[float, float, float]):
+        """``generalized`` from joint-state arrays in the order of ``names`` (e.g. views into the message
+        bytes). The index map of a names tuple is kept while the same tuple object comes again (the
+        node's CDR reader hands out the same one while the names do not change)."""
+        if self._names_map is None or self._names_map[0] is not names:
+            self._names_map = (names, *self.robot.y_index_map(names))
+        _, src, dst = self._names_map
+        x, yy, yaw = base_pose
+        c, s = math.cos(yaw), math.sin(yaw)
+        vx, vy, wz = base_twist
+        y, y_dot = np.zeros(self.robot.nv), np.zeros(self.robot.nv)
+        y[dst], y_dot[dst] = position[src], velocity[src]
+        k, i = self._base_map
+        y[i] = np.array((x, yy, yaw))[k]
+        y_dot[i] = np.array((c * vx - s * vy, s * vx + c * vy, wz))[k]
         return y, y_dot
 
     @staticmethod

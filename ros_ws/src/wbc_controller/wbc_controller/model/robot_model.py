@@ -374,6 +374,16 @@ class RobotModel:
                 y[i] = float(value)
         return y
 
+    def y_index_map(self, names) -> tuple[np.ndarray, np.ndarray]:
+        """(k, i): y[i] = values[k] puts the values of ``names`` that are coordinates of y where
+        ``y_from_positions`` puts them (the last of repeated names wins, unknown names are skipped)."""
+        last = {}
+        for k, name in enumerate(names):
+            i = self._y_idx.get(name)
+            if i is not None:
+                last[i] = k
+        return np.array(list(last.values()), dtype=int), np.array(list(last), dtype=int)
+
     def named(self, vector: np.ndarray) -> dict[str, float]:
         """{joint name: value} of a vector in y coordinates (e.g. tau [N, Nm] for the actuators:
         tau_y = S^T tau_pin is the generalized force of the independent (motor) joints)."""
