@@ -32,7 +32,7 @@ import pinocchio as pin
 import rclpy
 from builtin_interfaces.msg import Time
 from diagnostic_msgs.msg import DiagnosticArray, DiagnosticStatus, KeyValue
-from geometry_msgs.msg import Point, PointStamped, PoseStamped, TwistStamped, WrenchStamped
+from geometry_msgs.msg import PointStamped, PoseStamped, TwistStamped, WrenchStamped
 from nav_msgs.msg import Odometry
 from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.clock import Clock, ClockType
@@ -41,10 +41,11 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from sensor_msgs.msg import JointState
 from std_srvs.srv import SetBool
-from visualization_msgs.msg import Marker, MarkerArray
+from visualization_msgs.msg import MarkerArray
 from wbc_msgs.msg import CartesianTrajectory, HierarchyState, LevelStorage, StorageFunctions, TaskState
 from wbc_msgs.srv import SetHierarchy
 
+from .collision_markers import CollisionMarkers
 from .command_cdr import EffortCommandCdr, TwistStampedCdr
 from .cycle_times import CycleTimes
 from .hierarchy_spec import HierarchySpecError, load_hierarchy, spec_from_mapping
@@ -54,7 +55,6 @@ from .stop_signals import init_with_stop_event
 from .tasks import icr
 from .trajectory import CartesianTrajectory as Trajectory
 from .trajectory import TrajectoryError, TrajectoryPoint
-from .visualization import close_pairs, collision_volumes
 from .whole_body import ControllerConfig, NonFiniteOutput, WholeBodyController
 
 _ROOT = os.environ.get("WBC_ROOT", ".")
@@ -178,6 +178,7 @@ class ControllerNode(Node):
         self.pub_icr = self.create_publisher(PointStamped, "/wbc/icr", 10)
         self.pub_legs = self.create_publisher(JointState, "/leg_length_command", 10) if config.platform_singularity else None
         self.pub_markers = self.create_publisher(MarkerArray, "/wbc/collision_markers", 1)
+        self._markers = CollisionMarkers(self.ctl.config.obstacles)
         self._tcp_pubs: dict[str, tuple] = {}
         # depth 1: a controller slower than the state stream computes on the newest state, not on a backlog
         # (realtime sim at 1 kHz: state-to-command latency 4-5 ms median instead of 11-15 ms with depth 10).
@@ -295,8 +296,7 @@ class ControllerNode(Node):
         if self._cycles % self.decimation == 0:
             self._publish_state(stamp, out)
         if self.marker_decimation and self._cycles % self.marker_decimation == 0:
-            self.pub_markers.publish(collision_markers(self.ctl.last_state, self.marker_distance, stamp,
-                                                       self.ctl.config.obstacles))
+            self.pub_markers.publish(self._markers(self.ctl.last_state, self.marker_distance, stamp))
         self._cycle_end = time.monotonic()
 
     def _send(self, stamp: Time, torques: dict[str, float], twist) -> None:
@@ -425,50 +425,6 @@ class ControllerNode(Node):
             values=[KeyValue(key=k, value=str(v)) for k, v in values.items()])])
         diag.header.stamp = self.get_clock().now().to_msg()
         self.pub_diag.publish(diag)
-
-
-def collision_markers(state, d_max: float, stamp: Time, obstacles=()) -> MarkerArray:
-    """The swept-sphere volumes (green), the pairs closer than ``d_max`` (red lines) and the
-    obstacles of the platform collision avoidance (grey boxes)."""
-    markers = MarkerArray()
-    for k, ob in enumerate(obstacles):
-        m = Marker(ns="obstacles", id=k, type=Marker.CUBE, action=Marker.ADD, text=ob.name)
-        m.header.stamp, m.header.frame_id = stamp, "world"
-        m.pose.position.x, m.pose.position.y, m.pose.position.z = (float(v) for v in ob.position)
-        m.pose.orientation.z, m.pose.orientation.w = math.sin(ob.yaw / 2), math.cos(ob.yaw / 2)
-        m.scale.x, m.scale.y, m.scale.z = (float(v) for v in ob.extents)
-        m.color.r = m.color.g = m.color.b = 0.5
-        m.color.a = 0.3
-        markers.markers.append(m)
-    mid = 0
-    for vol in collision_volumes(state):
-        parts = [(vol.transform_world_volume, Marker.SPHERE, 2 * vol.radius, 2 * vol.radius)]
-        if vol.kind == "capsule":
-            half = pin.SE3(np.eye(3), np.array([0.0, 0.0, vol.length / 2]))
-            parts = [(vol.transform_world_volume, Marker.CYLINDER, 2 * vol.radius, vol.length),
-                     (vol.transform_world_volume * half, Marker.SPHERE, 2 * vol.radius, 2 * vol.radius),
-                     (vol.transform_world_volume * half.inverse(), Marker.SPHERE, 2 * vol.radius, 2 * vol.radius)]
-        for pose, kind, width, height in parts:
-            m = Marker(ns="collision_volumes", id=mid, type=kind, action=Marker.ADD)
-            m.header.stamp, m.header.frame_id = stamp, "world"
-            m.pose.position.x, m.pose.position.y, m.pose.position.z = (float(v) for v in pose.translation)
-            q = _quat_xyzw(pose.rotation)
-            m.pose.orientation.x, m.pose.orientation.y, m.pose.orientation.z, m.pose.orientation.w = (float(v) for v in q)
-            m.scale.x = m.scale.y = float(width)
-            m.scale.z = float(height)
-            m.color.r, m.color.g, m.color.b, m.color.a = 0.2, 0.8, 0.2, 0.3
-            markers.markers.append(m)
-            mid += 1
-    lines = Marker(ns="active_pairs", id=0, type=Marker.LINE_LIST, action=Marker.ADD)
-    lines.header.stamp, lines.header.frame_id = stamp, "world"
-    lines.pose.orientation.w = 1.0
-    lines.scale.x = 0.01
-    lines.color.r, lines.color.a = 1.0, 1.0
-    for pair in close_pairs(state, d_max):
-        for p in (pair.point_a, pair.point_b):
-            lines.points.append(Point(x=float(p[0]), y=float(p[1]), z=float(p[2])))
-    markers.markers.append(lines)
-    return markers
 
 
 def _quat_xyzw(R: np.ndarray) -> np.ndarray:
