@@ -262,3 +262,19 @@ def test_given_cholesky_factor_and_skipped_ratios_change_nothing():
         fast = hier.evaluate(levels, M=M, M_factor=(L, np.linalg.inv(M)), ratios=False)
         np.testing.assert_allclose(fast.tau, ref.tau, rtol=1e-9, atol=1e-9 * np.max(np.abs(ref.tau)))
         assert fast.ratios is None and ref.ratios.shape == (len(levels),)
+
+
+@pytest.mark.parametrize("m, rank", [(1, 1), (6, 6), (12, 7), (30, 20), (40, 20)])
+def test_pinv_quadratic_form_equals_the_one_of_numpy_s_pinv(m, rank):
+    """x^T A^+ x of A = J M^-1 J^T (rank-deficient when J has more rows than its rank), as numpy's
+    pinv with the same cut gives it; also for x outside A's range (only the range part counts)."""
+    from wbc_controller.hierarchy.pseudoinverse import pinv_quadratic_form
+
+    rng = np.random.default_rng(m)
+    J = rng.normal(size=(rank, 20))
+    J = np.vstack([J, rng.normal(size=(m - rank, rank)) @ J])  # dependent rows
+    B = rng.normal(size=(20, 20))
+    A = J @ np.linalg.inv(B @ B.T + np.eye(20)) @ J.T
+    for x in (J @ rng.normal(size=20), rng.normal(size=m)):
+        ref = float(x @ np.linalg.pinv(A, rcond=1e-8) @ x)
+        assert pinv_quadratic_form(A, x, rcond=1e-8) == pytest.approx(ref, rel=1e-7, abs=1e-9)
