@@ -1,14 +1,17 @@
-"""The controller's command writers against rclpy's own serialization, for every layout (name and
-frame lengths shift the alignment of the doubles that follow): as long as rclpy's bytes and read
-back by rclpy as the message meant. (Not byte for byte: Fast CDR leaves its padding bytes as it
-finds them.)"""
+"""The controller's command writers: read back by rclpy as the message meant for every layout (name
+and frame lengths shift the alignment of the doubles that follow), and byte for byte what
+rmw_fastrtps puts on the wire when rclpy publishes the same message (a raw subscription in this
+process receives both)."""
 
 from __future__ import annotations
+
+import time
 
 import numpy as np
 import pytest
 from geometry_msgs.msg import TwistStamped
-from rclpy.serialization import deserialize_message, serialize_message
+from rclpy.serialization import deserialize_message
+from ros_graph import isolate_dds
 from sensor_msgs.msg import JointState
 from wbc_controller.command_cdr import EffortCommandCdr, TwistStampedCdr
 
@@ -18,22 +21,36 @@ FRAMES = ["", "a", "ab", "abc", "base", "base_link", "odom_frame"]  # every stri
 STAMPS = [(0, 0), (1, 999_999_999), (-3, 5), (2**31 - 1, 123)]
 
 
-@pytest.mark.parametrize("n_joints", [0, 1, 2, 3, 7, 17])
-def test_effort_command_reads_back_as_meant_for_every_alignment(n_joints):
-    rng = np.random.default_rng(n_joints)
+def _effort_cases(rng, n_joints: int):
     for last in FRAMES:  # the last name's length decides where the doubles start
         names = [f"joint_{k}" for k in range(n_joints - 1)] + ([last or "j"] if n_joints else [])
-        write = EffortCommandCdr(names)
         for sec, nanosec in STAMPS:
             efforts = {k: float(v) for k, v in zip(names, rng.normal(scale=50.0, size=n_joints))}
-            expected = JointState(name=names, effort=list(efforts.values()))
-            expected.header.stamp.sec, expected.header.stamp.nanosec = sec, nanosec
-            data = write(sec, nanosec, dict(reversed(efforts.items())))  # by name, not by order
-            assert len(data) == len(serialize_message(expected))
-            back = deserialize_message(data, JointState)
-            assert list(back.name) == names and list(back.effort) == list(efforts.values())
-            assert (back.header.stamp.sec, back.header.stamp.nanosec) == (sec, nanosec)
-            assert len(back.position) == 0 and len(back.velocity) == 0
+            msg = JointState(name=names, effort=list(efforts.values()))
+            msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nanosec
+            yield msg, EffortCommandCdr(names)(sec, nanosec, dict(reversed(efforts.items())))  # by name, not order
+
+
+def _twist_cases(rng):
+    for frame in FRAMES:
+        for sec, nanosec in STAMPS:
+            vx, vy, wz = (float(v) for v in rng.normal(size=3))
+            msg = TwistStamped()
+            msg.header.frame_id = frame
+            msg.header.stamp.sec, msg.header.stamp.nanosec = sec, nanosec
+            msg.twist.linear.x, msg.twist.linear.y, msg.twist.angular.z = vx, vy, wz
+            yield msg, TwistStampedCdr(frame)(sec, nanosec, vx, vy, wz)
+
+
+@pytest.mark.parametrize("n_joints", [0, 1, 2, 3, 7, 17])
+def test_effort_command_reads_back_as_meant_for_every_alignment(n_joints):
+    for msg, data in _effort_cases(np.random.default_rng(n_joints), n_joints):
+        assert deserialize_message(data, JointState) == msg
+
+
+def test_twist_reads_back_as_meant_for_every_frame():
+    for msg, data in _twist_cases(np.random.default_rng(1)):
+        assert deserialize_message(data, TwistStamped) == msg
 
 
 def test_effort_command_names_a_missing_joint():
@@ -42,18 +59,40 @@ def test_effort_command_names_a_missing_joint():
         write(0, 0, {"a": 1.0})
 
 
-@pytest.mark.parametrize("frame", FRAMES)
-def test_twist_reads_back_as_meant_for_every_frame(frame):
-    rng = np.random.default_rng(len(frame))
-    write = TwistStampedCdr(frame)
-    for sec, nanosec in STAMPS:
-        vx, vy, wz = (float(v) for v in rng.normal(size=3))
-        expected = TwistStamped()
-        expected.header.frame_id = frame
-        expected.header.stamp.sec, expected.header.stamp.nanosec = sec, nanosec
-        expected.twist.linear.x, expected.twist.linear.y, expected.twist.angular.z = vx, vy, wz
-        data = write(sec, nanosec, vx, vy, wz)
-        assert len(data) == len(serialize_message(expected))
-        back = deserialize_message(data, TwistStamped)
-        assert back.header.frame_id == frame and (back.twist.linear.x, back.twist.linear.y) == (vx, vy)
-        assert (back.twist.linear.z, back.twist.angular.x, back.twist.angular.y, back.twist.angular.z) == (0, 0, 0, wz)
+def test_the_bytes_are_those_rclpy_s_publication_puts_on_the_wire():
+    import rclpy
+    from rclpy.context import Context
+    from rclpy.executors import SingleThreadedExecutor
+
+    isolate_dds()
+    context = Context()
+    rclpy.init(context=context)
+    node = rclpy.create_node("command_cdr_wire", context=context)
+    executor = SingleThreadedExecutor(context=context)
+    executor.add_node(node)
+    try:
+        rng = np.random.default_rng(2)
+        cases = {JointState: [c for n in (1, 2, 3, 17) for c in _effort_cases(rng, n)], TwistStamped: list(_twist_cases(rng))}
+        got: dict[type, list[bytes]] = {t: [] for t in cases}
+        pubs = {}
+        for t in cases:
+            topic = f"/wire_{t.__name__}"
+            node.create_subscription(t, topic, got[t].append, 1000, raw=True)
+            pubs[t] = node.create_publisher(t, topic, 1000)
+        deadline = time.monotonic() + 20.0
+        while not all(p.get_subscription_count() for p in pubs.values()):
+            assert time.monotonic() < deadline, "the raw subscriptions were not matched"
+            executor.spin_once(timeout_sec=0.05)
+        for t, pairs in cases.items():
+            for msg, _ in pairs:
+                pubs[t].publish(msg)  # rclpy's conversion and rmw_fastrtps' serialization
+        while any(len(got[t]) < len(cases[t]) for t in cases):
+            assert time.monotonic() < deadline, {t.__name__: len(v) for t, v in got.items()}
+            executor.spin_once(timeout_sec=0.05)
+        for t, pairs in cases.items():
+            for (msg, ours), wire in zip(pairs, got[t]):
+                assert ours == wire, (t.__name__, msg.header.frame_id, list(getattr(msg, "name", [])))
+    finally:
+        executor.shutdown()
+        node.destroy_node()
+        rclpy.shutdown(context=context)
