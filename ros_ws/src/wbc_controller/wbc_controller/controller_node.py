@@ -238,12 +238,15 @@ class ControllerNode(Node):
         behind it. As a task at the queue's end, the cycle runs after the waiting events (each a
         cheap store of the newest bytes) and the timers, and computes on the newest state.
         """
-        if self._cycle_task is not None and not self._cycle_task.done():
-            return
         js, odom = self._js, self._odom
         if js is None or odom is None or (js.sec, js.nanosec) != (odom.sec, odom.nanosec):
             return
-        self._cycle_task = self.executor.create_task(self._queued_cycle)
+        if js.sec + 1e-9 * js.nanosec != self._done_stamp:
+            # the watchdog times a new state's arrival, not its cycle: after a long cycle the next one
+            # waits behind the events (the watchdog's among them) that came meanwhile
+            self._last_state_wall = time.monotonic()
+        if self._cycle_task is None or self._cycle_task.done():
+            self._cycle_task = self.executor.create_task(self._queued_cycle)
 
     def _queued_cycle(self) -> None:
         """The cycle as the executor's task. It never raises: rclpy 7.1.5's events executor crashes the
@@ -263,7 +266,6 @@ class ControllerNode(Node):
         if t == self._done_stamp:
             return
         self._done_stamp = t
-        self._last_state_wall = time.monotonic()
         stamp = Time(sec=js.sec, nanosec=js.nanosec)
         _, _, qz, qw = odom.orientation.tolist()
         yaw = 2.0 * math.atan2(qz, qw)
