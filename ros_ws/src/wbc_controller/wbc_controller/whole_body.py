@@ -266,7 +266,7 @@ class WholeBodyController:
         self.config = config
         self.robot = RobotModel.from_yaml(config.robot_yaml)
         self.motor_joints = tuple(self.robot.joint_names[N_BASE:])
-        self._base_map = self.robot.y_index_map(("base_x", "base_y", "base_yaw"))  # as in generalized()
+        self._base_map = self.robot.y_index_map(("base_x", "base_y", "base_yaw"))  # of _set_base
         self._names_map = None  # (names, k, i) of generalized_from_arrays
         self.tau_max = np.array([config.torque_limit.get(j, config.default_torque_limit) for j in self.motor_joints])
         self._neg_tau_max = -self.tau_max
@@ -407,12 +407,8 @@ class WholeBodyController:
     def generalized(self, positions: dict[str, float], velocities: dict[str, float],
                     base_pose: tuple[float, float, float], base_twist: tuple[float, float, float]):
         """y, y_dot from joint states and odometry (base twist in the base frame)."""
-        x, yy, yaw = base_pose
-        y = self.robot.y_from_positions({**positions, "base_x": x, "base_y": yy, "base_yaw": yaw})
-        c, s = math.cos(yaw), math.sin(yaw)
-        vx, vy, wz = base_twist
-        y_dot = self.robot.y_from_positions({**velocities, "base_x": c * vx - s * vy, "base_y": s * vx + c * vy,
-                                             "base_yaw": wz})
+        y, y_dot = self.robot.y_from_positions(positions), self.robot.y_from_positions(velocities)
+        self._set_base(y, y_dot, base_pose, base_twist)
         return y, y_dot
 
     def generalized_from_arrays(self, names: tuple[str, ...], position: np.ndarray, velocity: np.ndarray,
@@ -423,15 +419,19 @@ class WholeBodyController:
         if self._names_map is None or self._names_map[0] is not names:
             self._names_map = (names, *self.robot.y_index_map(names))
         _, src, dst = self._names_map
+        y, y_dot = np.zeros(self.robot.nv), np.zeros(self.robot.nv)
+        y[dst], y_dot[dst] = position[src], velocity[src]
+        self._set_base(y, y_dot, base_pose, base_twist)
+        return y, y_dot
+
+    def _set_base(self, y: np.ndarray, y_dot: np.ndarray, base_pose, base_twist) -> None:
+        """The base's coordinates (x, y, yaw) and their rates, the twist turned from the base frame into the world."""
         x, yy, yaw = base_pose
         c, s = math.cos(yaw), math.sin(yaw)
         vx, vy, wz = base_twist
-        y, y_dot = np.zeros(self.robot.nv), np.zeros(self.robot.nv)
-        y[dst], y_dot[dst] = position[src], velocity[src]
         k, i = self._base_map
         y[i] = np.array((x, yy, yaw))[k]
         y_dot[i] = np.array((c * vx - s * vy, s * vx + c * vy, wz))[k]
-        return y, y_dot
 
     @staticmethod
     def _level(evals, name: str, last: bool = False) -> HierarchyLevel:
