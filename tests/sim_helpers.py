@@ -92,9 +92,9 @@ def stamp_s(stamp) -> float:
     return stamp.sec + 1e-9 * stamp.nanosec
 
 
-def start_controller(launch, graph, *params: str):
+def start_controller(launch, graph, *params: str, state_timeout: float = STATE_TIMEOUT):
     """The wbc_controller node with config/controller.yaml (publishing every 5th cycle), discovered."""
-    args = ["--ros-args", "--params-file", str(REPO_ROOT / "config" / "controller.yaml"), "-p", f"state_timeout:={STATE_TIMEOUT}",
+    args = ["--ros-args", "--params-file", str(REPO_ROOT / "config" / "controller.yaml"), "-p", f"state_timeout:={state_timeout}",
             "-p", "publish_decimation:=5", *params]
     proc = launch(entry_script("wbc_controller", "controller_node"), *args)
     graph.wait_for_node("/wbc_controller", timeout=40.0, process=proc)

@@ -59,13 +59,15 @@ def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(laun
         {kv.key: kv.value for st in m.status if st.name == "wbc_controller" for kv in st.values}), 10)
     pub = graph.node.create_publisher(CartesianTrajectory, "/cartesian_trajectory", 10)
     grasp = graph.node.create_client(Trigger, "/right_hand/grasp")
-    start_controller(launch, graph)
+    # a 0.5 s watchdog: on this shared 2-core VM the lockstep loop has paused > 50 ms mid-task (one hold,
+    # 2026-12-23, the task still done) and 0.34 s before it; the 50 ms watchdog has tests of its own
+    ctl = start_controller(launch, graph, state_timeout=0.5)
     start_sim(launch, graph, "--ros-args", "-p", "mode:=lockstep", "-p", "lockstep_timeout:=2.0", "-p", "aux_decimation:=5")
     graph.spin_until(lambda: len(tcp) > 60 and mug and pub.get_subscription_count(), 60.0, "the loop")
     assert grasp.wait_for_service(timeout_sec=10.0)
     diag.clear()
     graph.spin_until(lambda: "holds" in diag, 5.0, "the controller's diagnostics")
-    # a hold while the loop starts (seen once: 0.34 s without a new state, before the task) restarts nothing of it
+    # a hold while the loop starts restarts nothing of the task
     holds_at_start = diag["holds"]
 
     # the object frame as the tracking system would give it, and the hand's grasp point in the TCP frame
@@ -118,7 +120,8 @@ def test_reach_grasp_and_carry_the_mug_with_the_platform_kept_off_the_table(laun
     assert tcp_error < 0.02 and rot_error < math.radians(3.0)  # the same TCP pose as at the beginning
     assert carried > 0.4 and in_hand < 0.06 and mug_end[2] > 0.6  # the mug came along, off the table
     assert min(distances) > 0.2  # repelled: without the obstacles the base creeps on to < 0.1 m
-    assert diag.get("holds") == holds_at_start  # no watchdog hold during the task (a stall): it would restart the targets
+    # no watchdog hold during the task (a stall): it would restart the targets
+    assert diag.get("holds") == holds_at_start, [ln for ln in ctl.output().splitlines() if "watchdog" in ln]
     assert base_moved > 0.02  # the whole body took part
 
 
