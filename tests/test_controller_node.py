@@ -156,8 +156,14 @@ def test_watchdog_holds_within_timeout_resumes_and_answers_the_newest_state(laun
     # states faster than the node can compute (a burst, back to back): it answers the newest, not a backlog
     publish_states(2000, BURST, period=0.0)
     newest = (2000 + BURST - 1) * 1e-3
-    graph.spin_until(lambda: cmds[-1][1] > newest - 1e-6, 10.0, "the command for the burst's newest state")
-    assert cmds[-1][0] - sent[-1] < STATE_TIMEOUT  # computed, not the watchdog's hold (also stamped so)
+    t_burst = sent[-1]  # no state follows the burst: the watchdog holds after it
+    graph.spin_until(lambda: any(e[0] > t_burst for e in errors), 10.0, "the watchdog's ERROR after the burst")
+    graph.spin_for(0.2)
+    at_newest = [c[0] - t_burst for c in cmds if abs(c[1] - newest) < 1e-6]
+    print(f"commands for the burst's newest state {[round(dt * 1e3, 1) for dt in at_newest]} ms after it")
+    # entering the hold sends one command, stamped with the newest state; any other one is computed (a hold
+    # that came first, after a stall of this machine, ends with that cycle and holds once more)
+    assert len(at_newest) >= 2
     answered = sorted({round(c[1], 6) for c in cmds if c[1] > 1.9995})
     last_ten = [round(newest - k * 1e-3, 6) for k in range(10)]
     print(f"burst of {BURST} states in {(sent[-1] - sent[-BURST]) * 1e3:.1f} ms: {len(answered)} answered, {answered}")
