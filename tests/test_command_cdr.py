@@ -5,13 +5,10 @@ process receives both)."""
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
 import pytest
 from geometry_msgs.msg import TwistStamped
 from rclpy.serialization import deserialize_message
-from ros_graph import isolate_dds
 from sensor_msgs.msg import JointState
 from wbc_controller.command_cdr import EffortCommandCdr, TwistStampedCdr
 
@@ -59,40 +56,20 @@ def test_effort_command_names_a_missing_joint():
         write(0, 0, {"a": 1.0})
 
 
-def test_the_bytes_are_those_rclpy_s_publication_puts_on_the_wire():
-    import rclpy
-    from rclpy.context import Context
-    from rclpy.executors import SingleThreadedExecutor
-
-    isolate_dds()
-    context = Context()
-    rclpy.init(context=context)
-    node = rclpy.create_node("command_cdr_wire", context=context)
-    executor = SingleThreadedExecutor(context=context)
-    executor.add_node(node)
-    try:
-        rng = np.random.default_rng(2)
-        cases = {JointState: [c for n in (1, 2, 3, 17) for c in _effort_cases(rng, n)], TwistStamped: list(_twist_cases(rng))}
-        got: dict[type, list[bytes]] = {t: [] for t in cases}
-        pubs = {}
-        for t in cases:
-            topic = f"/wire_{t.__name__}"
-            node.create_subscription(t, topic, got[t].append, 1000, raw=True)
-            pubs[t] = node.create_publisher(t, topic, 1000)
-        deadline = time.monotonic() + 20.0
-        while not all(p.get_subscription_count() for p in pubs.values()):
-            assert time.monotonic() < deadline, "the raw subscriptions were not matched"
-            executor.spin_once(timeout_sec=0.05)
-        for t, pairs in cases.items():
-            for msg, _ in pairs:
-                pubs[t].publish(msg)  # rclpy's conversion and rmw_fastrtps' serialization
-        while any(len(got[t]) < len(cases[t]) for t in cases):
-            assert time.monotonic() < deadline, {t.__name__: len(v) for t, v in got.items()}
-            executor.spin_once(timeout_sec=0.05)
-        for t, pairs in cases.items():
-            for (msg, ours), wire in zip(pairs, got[t]):
-                assert ours == wire, (t.__name__, msg.header.frame_id, list(getattr(msg, "name", [])))
-    finally:
-        executor.shutdown()
-        node.destroy_node()
-        rclpy.shutdown(context=context)
+def test_the_bytes_are_those_rclpy_s_publication_puts_on_the_wire(graph):
+    rng = np.random.default_rng(2)
+    cases = {JointState: [c for n in (1, 2, 3, 17) for c in _effort_cases(rng, n)], TwistStamped: list(_twist_cases(rng))}
+    got: dict[type, list[bytes]] = {t: [] for t in cases}
+    pubs = {}
+    for t in cases:
+        topic = f"/wire_{t.__name__}"
+        graph.node.create_subscription(t, topic, got[t].append, 1000, raw=True)
+        pubs[t] = graph.node.create_publisher(t, topic, 1000)
+    graph.spin_until(lambda: all(p.get_subscription_count() for p in pubs.values()), 20.0, "the raw subscriptions")
+    for t, pairs in cases.items():
+        for msg, _ in pairs:
+            pubs[t].publish(msg)  # rclpy's conversion and rmw_fastrtps' serialization
+    graph.spin_until(lambda: all(len(got[t]) == len(cases[t]) for t in cases), 20.0, "every publication")
+    for t, pairs in cases.items():
+        for (msg, ours), wire in zip(pairs, got[t]):
+            assert ours == wire, (t.__name__, msg.header.frame_id, list(getattr(msg, "name", [])))
