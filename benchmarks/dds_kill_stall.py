@@ -2,11 +2,12 @@
 """How long publish() can block in the publishing thread when one subscriber of the topic is SIGKILLed
 (rmw_fastrtps_cpp, Fast DDS 2.14, synchronous publication: Jazzy's default).
 
-    dds_kill_stall.py [--kills N] [--settings LOCALHOST/default SUBNET/UDPv4 ...]
+    dds_kill_stall.py [--kills N] [--settings LOCALHOST/default SUBNET/UDPv4 SUBNET/config/dds/loopback_udp.xml ...]
 
-For each setting RANGE/TRANSPORTS (``ROS_AUTOMATIC_DISCOVERY_RANGE`` / ``FASTDDS_BUILTIN_TRANSPORTS``;
+For each setting RANGE/TRANSPORTS (``ROS_AUTOMATIC_DISCOVERY_RANGE`` / ``FASTDDS_BUILTIN_TRANSPORTS``,
+or a Fast DDS XML profile file relative to the repository, ``FASTRTPS_DEFAULT_PROFILES_FILE``;
 ``default``: Fast DDS's shared memory + UDPv4; under LOCALHOST rmw_fastrtps configures shared memory
-+ UDPv4 itself and ignores FASTDDS_BUILTIN_TRANSPORTS), a child process of its own publishes a
++ UDPv4 itself and ignores both), a child process of its own publishes a
 JointState of the Justin-like robot's size (27 joints) at 1 kHz with the QoS the simulator uses for
 /joint_states (reliable, keep last 10) and times every publish(). One subscriber process lives
 throughout; a second one is started, matched and SIGKILLed ``N`` times, 1-2 s after its start.
@@ -16,7 +17,7 @@ publish() within 2 s after a kill, and the median over the kills of that longest
 A node's loop that blocks in publish() stops for that long: the simulator's physics, or the
 controller's cycle (its watchdog then holds, see the wbc_controller README). A publisher that does not
 report within ``HUNG`` seconds is counted as hung and ended (the setting's remaining kills are not
-run). Takes ~4 s per kill.
+run). Takes ~4 s per kill (~14 min for the default settings).
 """
 
 from __future__ import annotations
@@ -30,7 +31,10 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
+ROOT = Path(__file__).resolve().parents[1]
+LOOPBACK_PROFILE = "config/dds/loopback_udp.xml"
 SUBSCRIBER = """
 import sys, rclpy
 from sensor_msgs.msg import JointState
@@ -105,11 +109,14 @@ def child(kills: int) -> None:
 
 def run_setting(setting: str, kills: int, env: dict[str, str]) -> tuple[list[float], bool]:
     """(longest publish() after each kill [s], hung) for one setting RANGE/TRANSPORTS."""
-    discovery_range, transports = setting.split("/")
+    discovery_range, transports = setting.split("/", 1)
     env = dict(env)
     env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = discovery_range
     env.pop("FASTDDS_BUILTIN_TRANSPORTS", None)
-    if transports != "default":
+    env.pop("FASTRTPS_DEFAULT_PROFILES_FILE", None)
+    if transports.endswith(".xml"):
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(ROOT / transports)
+    elif transports != "default":
         env["FASTDDS_BUILTIN_TRANSPORTS"] = transports
     proc = subprocess.Popen([sys.executable, __file__, "--child", "--kills", str(kills)], env=env,
                             stdout=subprocess.PIPE, text=True, start_new_session=True)
@@ -136,7 +143,7 @@ def run_setting(setting: str, kills: int, env: dict[str, str]) -> tuple[list[flo
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--kills", type=int, default=40)
-    ap.add_argument("--settings", nargs="+", default=["LOCALHOST/default", "SUBNET/default", "SUBNET/UDPv4"])
+    ap.add_argument("--settings", nargs="+", default=["LOCALHOST/default", "SUBNET/default", "SUBNET/UDPv4", f"SUBNET/{LOOPBACK_PROFILE}"])
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
@@ -146,11 +153,11 @@ def main() -> None:
     env.setdefault("ROS_DOMAIN_ID", str(1 + os.getpid() % 100))
     rows = [(setting, *run_setting(setting, args.kills, env)) for setting in args.settings]
     print(f"publish() of /joint_states at 1 kHz while a subscriber is SIGKILLed ({time.strftime('%Y-%m-%d %H:%M')})")
-    print(f"{'range/transports':<20}{'kills':>7}{'blocked > 50 ms':>17}{'longest [ms]':>14}{'median [ms]':>13}  hung")
+    print(f"{'range/transports':<36}{'kills':>7}{'blocked > 50 ms':>17}{'longest [ms]':>14}{'median [ms]':>13}  hung")
     for setting, worst, hung in rows:
         w = sorted(worst) or [float("nan")]
         longest = f"> {HUNG * 1e3:.0f}" if hung else f"{1e3 * w[-1]:.1f}"
-        print(f"{setting:<20}{len(worst) + hung:>7}{sum(x > BLOCKED for x in worst) + hung:>17}{longest:>14}"
+        print(f"{setting:<36}{len(worst) + hung:>7}{sum(x > BLOCKED for x in worst) + hung:>17}{longest:>14}"
               f"{1e3 * w[len(w) // 2]:>13.2f}  {'yes, after kill ' + str(len(worst) + 1) if hung else 'no'}")
 
 
