@@ -26,7 +26,7 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from ros_graph import NodeProcess, TestGraph, entry_script  # noqa: E402
+from ros_graph import NodeProcess, TestGraph, entry_script, local_dds  # noqa: E402
 
 TOOLS = {"window": ["right:wiper"], "mug": ["right:sponge"], "broom": ["right:broom", "left:broom"]}  # held from the start
 # the contact force the analysis checks: Table 7.1's window limit, +10 N along the wiper's x (the frame
@@ -83,7 +83,8 @@ def main() -> int:
                         help="render the simulation offscreen to PNG frames and an animated GIF")
     parser.add_argument("--render-fps", type=float, default=10.0, help="frames per second of sim time")
     args = parser.parse_args()
-    os.environ.setdefault("ROS_AUTOMATIC_DISCOVERY_RANGE", "LOCALHOST")
+    if "ROS_AUTOMATIC_DISCOVERY_RANGE" not in os.environ:  # this host only, without Fast DDS's shared memory
+        local_dds(os.environ)
     stamp = time.strftime("%Y%m%d_%H%M%S")
     logs = ROOT / "bags" / f"logs_{stamp}"
     graph = TestGraph("demo", signal_handlers=False)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import sys
 from collections.abc import Iterator
 from pathlib import Path
@@ -10,20 +11,14 @@ import pytest
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from ros_graph import FastDdsShm, NodeProcess, TestGraph, isolate_dds
+from ros_graph import NodeProcess, TestGraph, isolate_dds
 
 DOMAIN_ID = isolate_dds()  # before any rclpy import in this process or its children
 
 
 def pytest_report_header(config: pytest.Config) -> str:
-    return f"ROS_DOMAIN_ID={DOMAIN_ID}, ROS_AUTOMATIC_DISCOVERY_RANGE=LOCALHOST"
-
-
-@pytest.fixture(scope="session", autouse=True)
-def _fastdds_shm_cleanup() -> Iterator[None]:
-    shm = FastDdsShm()
-    yield
-    shm.cleanup()
+    return (f"ROS_DOMAIN_ID={DOMAIN_ID}, ROS_AUTOMATIC_DISCOVERY_RANGE={os.environ['ROS_AUTOMATIC_DISCOVERY_RANGE']}, "
+            f"FASTRTPS_DEFAULT_PROFILES_FILE={os.environ.get('FASTRTPS_DEFAULT_PROFILES_FILE', '')}")
 
 
 @pytest.fixture

@@ -1,12 +1,12 @@
 """Test infrastructure for node-level tests over a real DDS graph.
 
-- `isolate_dds()` gives the test session its own ROS_DOMAIN_ID and localhost-only discovery, in
-  this process and in every process it starts.
+- `isolate_dds()` gives the test session its own ROS_DOMAIN_ID and keeps its DDS traffic on this
+  host (`local_dds`: UDPv4 on the loopback, no shared memory), in this process and in every
+  process it starts.
 - `NodeProcess` starts a node from its entry script as a separate process (own process group,
   killed with the test process even if that one dies: PR_SET_PDEATHSIG), waits until the node is
   discoverable, and always ends it.
 - `TestGraph` owns a private rclpy Context with one node and one executor for the test side.
-- `FastDdsShm` removes the Fast DDS shared-memory segments the session created and left behind.
 """
 
 from __future__ import annotations
@@ -17,27 +17,43 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, MutableMapping, Sequence
 from pathlib import Path
 
 REPO_ROOT = Path(__file__).resolve().parents[1]
 INSTALL_DIR = REPO_ROOT / "ros_ws" / "install"
+LOOPBACK_PROFILE = REPO_ROOT / "config" / "dds" / "loopback_udp.xml"  # Fast DDS: this host, UDPv4, no shared memory
 
 _PR_SET_PDEATHSIG = 1
 
 
 def isolate_dds() -> int:
-    """Pick a ROS_DOMAIN_ID for this test session and restrict discovery to this host.
+    """Pick a ROS_DOMAIN_ID for this test session and keep its traffic on this host (`local_dds`).
 
     The domain is derived from the process id so that concurrent sessions on one machine do not
     see each other; an explicitly set ``WBC_TEST_DOMAIN_ID`` wins. Returns the domain id.
     """
     domain = int(os.environ.get("WBC_TEST_DOMAIN_ID", 1 + os.getpid() % 100))
     os.environ["ROS_DOMAIN_ID"] = str(domain)
-    os.environ["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
     os.environ.pop("ROS_STATIC_PEERS", None)
     os.environ.setdefault("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp")
+    local_dds(os.environ)
     return domain
+
+
+def local_dds(env: MutableMapping[str, str]) -> None:
+    """DDS on this host only, in ``env`` (a mapping: ``os.environ`` or a child's environment).
+
+    With rmw_fastrtps: UDPv4 on the loopback interface and no shared memory (LOOPBACK_PROFILE under
+    the default discovery range; LOCALHOST would add Fast DDS's shared memory, in which a SIGKILLed
+    process can block a live publisher: benchmarks/dds_kill_stall.py). Other RMWs: LOCALHOST.
+    """
+    env.pop("FASTDDS_BUILTIN_TRANSPORTS", None)
+    if env.get("RMW_IMPLEMENTATION", "rmw_fastrtps_cpp") == "rmw_fastrtps_cpp":
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "SUBNET"
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(LOOPBACK_PROFILE)
+    else:
+        env["ROS_AUTOMATIC_DISCOVERY_RANGE"] = "LOCALHOST"
 
 
 def _die_with_parent() -> None:  # runs in the child between fork and exec
@@ -176,49 +192,3 @@ class TestGraph:
         self.executor.shutdown(timeout_sec=1.0)
         self.node.destroy_node()
         rclpy.try_shutdown(context=self.context)
-
-
-class FastDdsShm:
-    """Remove Fast DDS shared-memory files in /dev/shm that appeared during the session and that
-    no live process maps or holds open any more (a killed participant cannot remove its own)."""
-
-    SHM = Path("/dev/shm")
-
-    def __init__(self) -> None:
-        self.before = self._segments()
-
-    def _segments(self) -> set[Path]:
-        if not self.SHM.is_dir():
-            return set()
-        return {p for p in self.SHM.iterdir() if "fastrtps" in p.name or "fast_datasharing" in p.name}
-
-    @staticmethod
-    def _in_use() -> set[str]:
-        """Paths under /dev/shm that a live process maps or holds open (lock files)."""
-        used: set[str] = set()
-        for proc in Path("/proc").glob("[0-9]*"):
-            try:
-                for line in (proc / "maps").read_text().splitlines():
-                    if "/dev/shm/" in line:
-                        used.add(line.rsplit(None, 1)[-1])
-                for fd in (proc / "fd").iterdir():
-                    target = os.readlink(fd)
-                    if target.startswith("/dev/shm/"):
-                        used.add(target)
-            except OSError:
-                continue
-        return used
-
-    def cleanup(self) -> int:
-        """Remove leftovers; returns how many files were removed."""
-        in_use = self._in_use()
-        removed = 0
-        for path in self._segments() - self.before:
-            if str(path) in in_use:
-                continue
-            try:
-                path.unlink()
-                removed += 1
-            except OSError:
-                pass
-        return removed
