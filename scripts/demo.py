@@ -83,8 +83,8 @@ def main() -> int:
                         help="render the simulation offscreen to PNG frames and an animated GIF")
     parser.add_argument("--render-fps", type=float, default=10.0, help="frames per second of sim time")
     args = parser.parse_args()
-    if "ROS_AUTOMATIC_DISCOVERY_RANGE" not in os.environ:  # this host only, without Fast DDS's shared memory
-        local_dds(os.environ)
+    if not {"ROS_AUTOMATIC_DISCOVERY_RANGE", "FASTRTPS_DEFAULT_PROFILES_FILE"} & os.environ.keys():
+        local_dds(os.environ)  # this host only, without Fast DDS's shared memory
     stamp = time.strftime("%Y%m%d_%H%M%S")
     logs = ROOT / "bags" / f"logs_{stamp}"
     graph = TestGraph("demo", signal_handlers=False)
