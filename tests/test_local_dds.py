@@ -23,7 +23,10 @@ def _udp_local_addresses(pid: int) -> list[str]:
     """Local IPv4 addresses (dotted) of the UDP sockets process ``pid`` holds."""
     inodes = set()
     for fd in Path(f"/proc/{pid}/fd").iterdir():
-        target = os.readlink(fd)
+        try:
+            target = os.readlink(fd)
+        except OSError:  # closed meanwhile
+            continue
         if target.startswith("socket:["):
             inodes.add(target[8:-1])
     addresses = []
@@ -47,7 +50,12 @@ def test_a_node_publishes_over_loopback_udp_without_shared_memory(launch, graph)
     graph.spin_until(lambda: len(states) >= 20, 30.0, "20 states of the sim node")
 
     pid = proc.proc.pid
-    threads = {(Path(f"/proc/{pid}/task") / t / "comm").read_text().strip() for t in os.listdir(f"/proc/{pid}/task")}
+    threads = set()
+    for task in Path(f"/proc/{pid}/task").iterdir():
+        try:
+            threads.add((task / "comm").read_text().strip())
+        except OSError:  # the thread ended meanwhile
+            continue
     dds = sorted(t for t in threads if t.startswith("dds."))
     print("Fast DDS threads of the sim node:", dds)
     assert any(t.startswith("dds.udp.") for t in dds), dds
