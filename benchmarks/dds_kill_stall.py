@@ -33,8 +33,10 @@ import sys
 import time
 from pathlib import Path
 
-ROOT = Path(__file__).resolve().parents[1]
-LOOPBACK_PROFILE = "config/dds/loopback_udp.xml"
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from ros_graph import LOOPBACK_PROFILE, REPO_ROOT
+
 SUBSCRIBER = """
 import sys, rclpy
 from sensor_msgs.msg import JointState
@@ -115,7 +117,7 @@ def run_setting(setting: str, kills: int, env: dict[str, str]) -> tuple[list[flo
     env.pop("FASTDDS_BUILTIN_TRANSPORTS", None)
     env.pop("FASTRTPS_DEFAULT_PROFILES_FILE", None)
     if transports.endswith(".xml"):
-        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(ROOT / transports)
+        env["FASTRTPS_DEFAULT_PROFILES_FILE"] = str(REPO_ROOT / transports)
     elif transports != "default":
         env["FASTDDS_BUILTIN_TRANSPORTS"] = transports
     proc = subprocess.Popen([sys.executable, __file__, "--child", "--kills", str(kills)], env=env,
@@ -143,7 +145,8 @@ def run_setting(setting: str, kills: int, env: dict[str, str]) -> tuple[list[flo
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--kills", type=int, default=40)
-    ap.add_argument("--settings", nargs="+", default=["LOCALHOST/default", "SUBNET/default", "SUBNET/UDPv4", f"SUBNET/{LOOPBACK_PROFILE}"])
+    ap.add_argument("--settings", nargs="+",
+                    default=["LOCALHOST/default", "SUBNET/default", "SUBNET/UDPv4", f"SUBNET/{LOOPBACK_PROFILE.relative_to(REPO_ROOT)}"])
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
