@@ -248,6 +248,39 @@ def test_an_empty_level_between_two_others_changes_nothing():
         assert got.activations[1].shape == (0,)
 
 
+@pytest.mark.parametrize("name", ["augmented_static", "augmented_dynamic", "augmented_stiffness"])
+def test_one_factorization_of_all_levels_equals_the_level_by_level_filter(stack, name):
+    """Without projectors, a fully active augmented stack is filtered from one Cholesky of all its
+    projected rows (``_stacked_filter``); it equals the level-by-level filter (what
+    compute_projectors=True takes) to 1e-10, also with an empty level inside, and near a rank loss
+    it hands over to the level-by-level path (the dependent level then claims nothing)."""
+    M, K, Jlv, taus = stack
+    n = M.shape[0]
+    full = [HierarchyLevel(J, t) for J, t in zip(Jlv, taus)]
+    empty = HierarchyLevel(np.zeros((0, n)), np.zeros(n), activation=np.zeros(0))
+    dependent = HierarchyLevel(0.5 * Jlv[0] + 0.2 * Jlv[1], taus[2])
+    cases = {"full rank": (full, True), "empty level inside": ([*full[:2], empty, *full[2:]], True),
+             "rank loss": ([*full[:2], dependent, *full[3:]], False)}
+    for case, (levels, stacked) in cases.items():
+        ref = TaskHierarchy(name, compute_projectors=True).evaluate(levels, M=M, K=K)
+        hier = TaskHierarchy(name)
+        calls = []
+
+        def spy(*args, plain=hier._stacked_filter, calls=calls):
+            calls.append(plain(*args))
+            return calls[-1]
+
+        hier._stacked_filter = spy
+        got = hier.evaluate(levels, M=M, K=K)
+        assert len(calls) == 1 and (calls[0] is not None) == stacked, case
+        scale = np.abs(ref.tau_projected).max()
+        np.testing.assert_allclose(got.tau_projected, ref.tau_projected, rtol=0, atol=1e-10 * scale, err_msg=case)
+        np.testing.assert_allclose(got.tau, ref.tau, rtol=0, atol=1e-10 * scale, err_msg=case)
+        np.testing.assert_allclose(got.ratios, ref.ratios, rtol=1e-9, err_msg=case)
+        assert [a.tolist() for a in got.activations] == [a.tolist() for a in ref.activations], case
+    assert not any(ref.activations[2])  # the dependent level dropped (by the SVD of the level-by-level path)
+
+
 def test_given_cholesky_factor_and_skipped_ratios_change_nothing():
     """evaluate(M_factor=(L, M^-1)) equals factorizing M itself; ratios=False only drops the ratios."""
     model, frames, _ = h.load_robot(allow_sample=True)

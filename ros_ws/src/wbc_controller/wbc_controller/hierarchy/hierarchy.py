@@ -90,6 +90,11 @@ class ProjectorType:
         return cls(structure, consistency)
 
 
+def _fully_active(a: np.ndarray | None) -> bool:
+    """No row of the level is faded: no activation, the shared ones() or all entries 1 (or no rows)."""
+    return a is None or a is ones(a.size) or a.min(initial=1.0) == 1.0
+
+
 def _readonly(a: np.ndarray) -> np.ndarray:
     a.setflags(write=False)
     return a
@@ -281,6 +286,36 @@ class TaskHierarchy:
             Vt,
         )
 
+    def _stacked_filter(self, X: np.ndarray, Jt: np.ndarray, row_norms: np.ndarray, offsets: list[int]):
+        """The filtered torques F[i] = T_(i-1) X[i] of an augmented stack whose projected levels are all
+        fully active and well-conditioned, from one Cholesky of the Gram matrix of all their rows.
+
+        With J~ (k, n) the transformed rows of every level but the last, G = J~ J~^T = Lg Lg^T and
+        W = Lg^-1 J~ (the Gram-Schmidt orthonormalization of the rows in level order), the rows of the
+        levels above level i span the first offsets[i] rows of W, so the augmented filter (4.11)-(4.13)
+        is T_(i-1) = I - W_<i^T W_<i and F[i] = X[i] - W_<i^T (W_<i X[i]).  The leading block of Lg
+        is the Cholesky factor of the levels above, so diag(Lg) holds the Gram-Schmidt norm of every
+        projected row: the per-level test of ``_level_block`` for all levels at once.  None if a
+        row is near a rank loss (the caller then takes the level-by-level path with its SVD).
+        """
+        k = Jt.shape[0]
+        if k == 0:  # every projected level is empty: nothing is projected
+            return X
+        if _eigenpy is None:
+            return None
+        llt = _eigenpy.LLT(Jt.dot(Jt.T))
+        if llt.info() != _SUCCESS:
+            return None
+        Lg = llt.matrixL()
+        if not _all(Lg.diagonal() >= self._full_above * row_norms):
+            return None
+        W = Lg.T.dot(llt.solve(Jt))  # Lg^-1 J~ = Lg^T G^-1 J~
+        C = W.dot(X[1:].T)  # (k, r - 1): C[p, i - 1] = w_p . X[i]
+        C *= np.less.outer(np.arange(k), offsets[1:])  # only the rows of the levels above level i
+        F = X.copy()
+        F[1:] -= C.T.dot(W)
+        return F
+
     def _level_rows(self, Jh: np.ndarray, row_norms: np.ndarray, a_user: np.ndarray):
         """Level-local filter T_loc = prod_k (I - a_k v_k v_k^T), row by row (4.72)."""
         n = Jh.shape[1]
@@ -342,7 +377,13 @@ class TaskHierarchy:
         T = None  # filter in transformed coordinates; None = identity
         projectors = [np.eye(n)] if self.compute_projectors else None
         activations = []
-        for i in range(r - 1):
+        F_stacked = None
+        if augmented and not accel and projectors is None and r > 1 and all(_fully_active(lv.activation) for lv in levels[:-1]):
+            F_stacked = self._stacked_filter(X, Jt_all, norms_all, offsets)
+        if F_stacked is not None:
+            F = F_stacked
+            activations = [ones(lv.dim) for lv in levels[:-1]]
+        for i in range(r - 1 if F_stacked is None else 0):
             lv = levels[i]
             if lv.J.shape[0] == 0:  # no rows (e.g. no pair inside d0): it claims nothing, the filter stays
                 activations.append(ones(0))
@@ -356,7 +397,7 @@ class TaskHierarchy:
             if augmented and T is not None:
                 Jh = Jt @ T if accel else Jt @ T.T  # projected rows (4.40) resp. (4.12)
             a_user = lv.activation
-            if a_user is None or a_user is ones(a_user.size) or a_user.min(initial=1.0) == 1.0:  # also 0 rows
+            if _fully_active(a_user):  # also 0 rows
                 Lf, a, Rg = self._level_block(Jh, row_norms)
                 TL = Lf if T is None else T @ Lf
                 T = (identity(n) if T is None else T) - (TL if a is None else TL * a) @ Rg
