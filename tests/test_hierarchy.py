@@ -251,7 +251,7 @@ def test_an_empty_level_between_two_others_changes_nothing():
 @pytest.mark.parametrize("name", ["augmented_static", "augmented_dynamic", "augmented_stiffness"])
 def test_one_factorization_of_all_levels_equals_the_level_by_level_filter(stack, name):
     """Without projectors, a fully active augmented stack is filtered from one Cholesky of all its
-    projected rows (``_stacked_filter``); it equals the level-by-level filter (what
+    projected rows (``_stacked_torques``); it equals the level-by-level filter (what
     compute_projectors=True takes) to 1e-10, also with an empty level inside, and near a rank loss
     it hands over to the level-by-level path (the dependent level then claims nothing)."""
     M, K, Jlv, taus = stack
@@ -266,11 +266,11 @@ def test_one_factorization_of_all_levels_equals_the_level_by_level_filter(stack,
         hier = TaskHierarchy(name)
         calls = []
 
-        def spy(*args, plain=hier._stacked_filter, calls=calls):
+        def spy(*args, plain=hier._stacked_torques, calls=calls):
             calls.append(plain(*args))
             return calls[-1]
 
-        hier._stacked_filter = spy
+        hier._stacked_torques = spy
         got = hier.evaluate(levels, M=M, K=K)
         assert len(calls) == 1 and (calls[0] is not None) == stacked, case
         scale = np.abs(ref.tau_projected).max()

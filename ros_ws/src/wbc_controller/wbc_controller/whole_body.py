@@ -281,7 +281,7 @@ class WholeBodyController:
         D_f = self.robot.viscous_friction[N_BASE:, N_BASE:]
         self._D_friction = D_f if config.friction_compensation and np.any(D_f) else None
         m = STANDING_BASE * np.array(config.admittance_mass)
-        self._base_block = (np.diag(m), np.diag(np.sqrt(m)), np.diag(1.0 / m))  # M, L, M^-1 of the standing base
+        self._base_block = (np.diag(m), np.diag(1.0 / m))  # M and M^-1 of the standing base
         # gravity is added with the admittance's upper-body law, so the hierarchy gives none
         self._multi_level = MultiLevelComplianceController(coriolis_compensation=True, gravity_compensation=False)
         self._J_prev: dict[tuple[int, int], np.ndarray] = {}
@@ -434,23 +434,37 @@ class WholeBodyController:
         y_dot[i] = np.array((c * vx - s * vy, s * vx + c * vy, wz))[k]
 
     @staticmethod
-    def _level(evals, name: str, last: bool = False) -> HierarchyLevel:
+    def _level(evals, name: str, last: bool = False, no_rows: np.ndarray | None = None) -> HierarchyLevel:
         """One hierarchy level from its tasks' evaluations (stacked rows, summed torques); the task
         library hands out validated read-only arrays, so no second validation (non-finite results
-        are caught at the end of the cycle).  The last level is never projected: no activation."""
-        if not any(e.J.shape[0] for e in evals):  # no rows (no pair inside d0, no obstacle near): tau = J^T F = 0
-            return HierarchyLevel.trusted(evals[0].J, evals[0].tau, None if last else ones(0), name)
-        acts = [] if last else [e.activation for e in evals]
-        # None: every row fully active (no activation, or the shared read-only ones() of the tasks)
-        a = None
-        if any(x is not None and x is not ones(x.size) for x in acts):
-            a = acts[0] if len(acts) == 1 else np.concatenate([ones(e.dim) if x is None else x for e, x in zip(evals, acts)])
+        are caught at the end of the cycle).  The last level is never projected: no activation, and
+        with ``no_rows`` ((0, n)) not even its rows -- they claim no null space, so a cycle that
+        needs only the torques does not stack them."""
         if len(evals) == 1:
-            return HierarchyLevel.trusted(evals[0].J, evals[0].tau, a, name)
-        tau = evals[0].tau + evals[1].tau
-        for e in evals[2:]:
-            tau += e.tau
-        return HierarchyLevel.trusted(np.concatenate([e.J for e in evals]), tau, a, name)
+            e = evals[0]
+            tau = e.tau
+        else:
+            tau = evals[0].tau + evals[1].tau
+            for e in evals[2:]:
+                tau += e.tau
+        if last:
+            J = no_rows if no_rows is not None else evals[0].J if len(evals) == 1 else np.concatenate([e.J for e in evals])
+            return HierarchyLevel.trusted(J, tau, None, name)
+        Js, acts, faded = [], [], False
+        for e in evals:
+            m = e.J.shape[0]
+            if m:  # a task without rows (no pair inside d0, no obstacle near) adds tau = J^T F = 0 and nothing else
+                x = e.activation
+                # None: every row fully active (no activation, or the shared read-only ones() of the tasks)
+                faded = faded or (x is not None and x is not ones(m))
+                Js.append(e.J)
+                acts.append(x)
+        if not Js:
+            return HierarchyLevel.trusted(evals[0].J, tau, ones(0), name)
+        a = None
+        if faded:
+            a = acts[0] if len(acts) == 1 else np.concatenate([ones(J.shape[0]) if x is None else x for J, x in zip(Js, acts)])
+        return HierarchyLevel.trusted(Js[0] if len(Js) == 1 else np.concatenate(Js), tau, a, name)
 
     def _evaluate(self, active: _Active, state, dt: float, storages: bool = True):
         """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals).
@@ -467,16 +481,17 @@ class WholeBodyController:
         if multi_level:
             return (*self._combine_multi_level(active, state, evals, dt), evals)
         last = len(evals) - 1
-        levels = [self._level(level, active.spec.levels[i].name, i == last) for i, level in enumerate(evals)]
+        no_rows = None if storages else self.robot._no_rows  # the storages read the lowest level's rows
+        levels = [self._level(level, active.spec.levels[i].name, i == last, no_rows) for i, level in enumerate(evals)]
         if self.config.joint_damping > 0.0:  # Fig. 6.3: the joint damping on the lowest level
             lowest = levels[last]
             tau = lowest.tau.copy()
             tau[N_BASE:] -= self.config.joint_damping * state.y_dot[N_BASE:]
             levels[last] = HierarchyLevel.trusted(lowest.J, tau, lowest.activation, lowest.name)
         # the projectors see the base standing (STANDING_BASE); the tasks' damping sees M_bar
-        M, L, M_inv = state.M.copy(), state.M_cholesky.copy(), state.M_inv.copy()
-        M[:N_BASE, :N_BASE], L[:N_BASE, :N_BASE], M_inv[:N_BASE, :N_BASE] = self._base_block
-        result = active.hierarchy.evaluate(levels, M, M_factor=(L, M_inv), ratios=storages)
+        M, M_inv = state.M.copy(), state.M_inv.copy()  # (L only where the hierarchy needs it: from M)
+        M[:N_BASE, :N_BASE], M_inv[:N_BASE, :N_BASE] = self._base_block
+        result = active.hierarchy.evaluate(levels, M, M_factor=(None, M_inv), ratios=storages)
         out = []
         for lvl, V in zip(levels, potentials):
             T = 0.0 if storages else None

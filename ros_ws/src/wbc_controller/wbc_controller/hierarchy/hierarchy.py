@@ -227,11 +227,11 @@ class TaskHierarchy:
         self._full_above = max(st.theta1, st.theta2) if st.theta1 > st.theta2 else np.inf
 
     # -- metric -----------------------------------------------------------------------
-    def _metric(self, n: int, M: np.ndarray | None, K: np.ndarray | None, M_factor=None):
-        """Return (Jmap, tau_in, tau_out) with J~ = J @ Jmap, N tau = tau_out @ T @ tau_in @ tau."""
+    def _weight(self, n: int, M: np.ndarray | None, K: np.ndarray | None, M_factor=None):
+        """(W, L, W^-1) of the consistency, W = L L^T (validated), or None for the static type (W = I)."""
         c = self.projector_type.consistency
         if c == "static":
-            return None, None, None
+            return None
         W = M if c in ("dynamic", "acceleration") else K
         if W is None:
             what = "joint stiffness K (n, n)" if c == "stiffness" else "inertia M (n, n)"
@@ -243,9 +243,18 @@ class TaskHierarchy:
             L, Winv = M_factor
         else:
             L, Winv = _cholesky_and_inverse(W, "K" if c == "stiffness" else "M")
-        Linv = L.T @ Winv  # L^-1 = L^T W^-1, since W^-1 = L^-T L^-1
-        if c == "acceleration":  # N = M N^s M^-1, filter with W = I (4.42)
+        return W, L, Winv
+
+    def _metric(self, weight):
+        """(Jmap, tau_in, tau_out) of ``_weight``'s result: J~ = J @ Jmap, N tau = tau_out @ T @ tau_in @ tau."""
+        if weight is None:
+            return None, None, None
+        W, L, Winv = weight
+        if self.projector_type.consistency == "acceleration":  # N = M N^s M^-1, filter with W = I (4.42)
             return None, Winv, W
+        if L is None:  # the caller gave (None, M^-1): only the level-by-level path needs L
+            L = _cholesky_and_inverse(W, "M")[0]
+        Linv = L.T @ Winv  # L^-1 = L^T W^-1, since W^-1 = L^-T L^-1
         return Linv.T, Linv, L
 
     def _singular_activation(self, rel: np.ndarray) -> np.ndarray:
@@ -286,35 +295,43 @@ class TaskHierarchy:
             Vt,
         )
 
-    def _stacked_filter(self, X: np.ndarray, Jt: np.ndarray, row_norms: np.ndarray, offsets: list[int]):
-        """The filtered torques F[i] = T_(i-1) X[i] of an augmented stack whose projected levels are all
-        fully active and well-conditioned, from one Cholesky of the Gram matrix of all their rows.
+    def _stacked_torques(self, levels: Sequence[HierarchyLevel], taus: np.ndarray, Winv: np.ndarray | None):
+        """tau_p (r, n) of an augmented stack whose projected levels are all fully active and
+        well-conditioned, from one Cholesky of the Gram matrix of all their rows; None near a rank loss.
 
-        With J~ (k, n) the transformed rows of every level but the last, G = J~ J~^T = Lg Lg^T and
-        W = Lg^-1 J~ (the Gram-Schmidt orthonormalization of the rows in level order), the rows of the
-        levels above level i span the first offsets[i] rows of W, so the augmented filter (4.11)-(4.13)
-        is T_(i-1) = I - W_<i^T W_<i and F[i] = X[i] - W_<i^T (W_<i X[i]).  The leading block of Lg
-        is the Cholesky factor of the levels above, so diag(Lg) holds the Gram-Schmidt norm of every
-        projected row: the per-level test of ``_level_block`` for all levels at once.  None if a
-        row is near a rank loss (the caller then takes the level-by-level path with its SVD).
+        With J (k, n) the rows of every level but the last in level order, G = J W^-1 J^T = Lg Lg^T
+        is the Gram matrix of the transformed rows J~ = J L^-T, and W~ = Lg^-1 J~ their Gram-Schmidt
+        orthonormalization.  The rows of the levels above level i are the first o_i rows, so the
+        augmented projector (4.11)-(4.13) is N_i = L (I - W~_<i^T W~_<i) L^-1, i.e.
+        tau_p_i = tau_i - J^T Lg^-T mask_i(Lg^-1 J W^-1 tau_i): no (n, n) product.  The leading
+        blocks of Lg are the Cholesky factors of the levels above, so diag(Lg) holds the Gram-Schmidt
+        norm of every projected row -- ``_level_block``'s test for all levels at once.  Near a rank
+        loss the caller takes the level-by-level path with its SVD.
         """
-        k = Jt.shape[0]
+        Js = [lv.J for lv in levels[:-1]]
+        J = Js[0] if len(Js) == 1 else np.concatenate(Js)
+        k = J.shape[0]
         if k == 0:  # every projected level is empty: nothing is projected
-            return X
+            return taus
         if _eigenpy is None:
             return None
-        llt = _eigenpy.LLT(Jt.dot(Jt.T))
+        JW = J if Winv is None else J.dot(Winv)
+        G = JW.dot(J.T)
+        llt = _eigenpy.LLT(G)
         if llt.info() != _SUCCESS:
             return None
         Lg = llt.matrixL()
-        if not _all(Lg.diagonal() >= self._full_above * row_norms):
+        if not _all(Lg.diagonal() >= self._full_above * np.sqrt(G.diagonal())):  # row norms of J~
             return None
-        W = Lg.T.dot(llt.solve(Jt))  # Lg^-1 J~ = Lg^T G^-1 J~
-        C = W.dot(X[1:].T)  # (k, r - 1): C[p, i - 1] = w_p . X[i]
-        C *= np.less.outer(np.arange(k), offsets[1:])  # only the rows of the levels above level i
-        F = X.copy()
-        F[1:] -= C.T.dot(W)
-        return F
+        # (k, r - 1): Lg^-1 J W^-1 tau_i = Lg^T G^-1 (.) (eigenpy returns one column as (k,))
+        C = Lg.T.dot(llt.solve(JW.dot(taus[1:].T)).reshape(k, -1))
+        o = 0
+        for i in range(len(Js) - 1):  # level i + 1 sees only the rows of levels 0..i (the last one: all)
+            o += Js[i].shape[0]
+            C[o:, i] = 0.0
+        tau_p = taus.copy()
+        tau_p[1:] -= llt.solve(Lg.dot(C)).reshape(k, -1).T.dot(J)  # Lg^-T C = G^-1 Lg C
+        return tau_p
 
     def _level_rows(self, Jh: np.ndarray, row_norms: np.ndarray, a_user: np.ndarray):
         """Level-local filter T_loc = prod_k (I - a_k v_k v_k^T), row by row (4.72)."""
@@ -348,7 +365,8 @@ class TaskHierarchy:
         ``M`` (n, n) inertia [kg m^2] for the dynamic and acceleration types; ``K`` (n, n)
         joint stiffness [Nm/rad] (4.45) for the stiffness type.  ``M_factor``: optional (L, M^-1)
         with M = L L^T, L lower triangular, if the caller has factorized M already
-        (``RobotState.M_cholesky``, ``RobotState.M_inv``); otherwise M is factorized here.
+        (``RobotState.M_cholesky``, ``RobotState.M_inv``); otherwise M is factorized here.  L may
+        be None: a stack filtered in one factorization (``_stacked_torques``) needs only M^-1.
         ``ratios=False`` skips the diagnostic ratios (``HierarchyResult.ratios`` is None then).
         """
         if not levels:
@@ -358,11 +376,38 @@ class TaskHierarchy:
             if lv.J.shape[1] != n:
                 raise LevelSpecError(f"level {lv.name!r} has {lv.J.shape[1]} columns, expected {n}")
         # a single level is never projected (N_1 = I): no weighting matrix needed
-        Jmap, tau_in, tau_out = self._metric(n, M, K, M_factor) if len(levels) > 1 else (None, None, None)
+        r = len(levels)
+        weight = self._weight(n, M, K, M_factor) if r > 1 else None
+        taus = np.array([lv.tau for lv in levels])  # (r, n)
+        tau_p = projectors = None
+        pt = self.projector_type
+        if (r > 1 and pt.structure == "augmented" and pt.consistency != "acceleration" and not self.compute_projectors
+                and all(_fully_active(lv.activation) for lv in levels[:-1])):
+            tau_p = self._stacked_torques(levels, taus, None if weight is None else weight[2])
+            activations = [ones(lv.dim) for lv in levels[:-1]]
+        if tau_p is None:
+            tau_p, activations, projectors = self._level_by_level(levels, taus, n, weight)
+        tau = tau_p.sum(axis=0)
+        if ratios:
+            norms = np.sqrt(np.einsum("ij,ij->i", taus, taus))
+            pn = np.sqrt(np.einsum("ij,ij->i", tau_p, tau_p))
+            ratios = _readonly(np.where(norms > 0.0, pn / np.where(norms > 0.0, norms, 1.0), 1.0))
+        else:
+            ratios = None
+        return HierarchyResult(
+            tau=_readonly(tau),
+            tau_projected=_readonly(tau_p),
+            ratios=ratios,
+            projectors=None if projectors is None else tuple(_readonly(P) for P in projectors),
+            activations=tuple(activations),
+        )
+
+    def _level_by_level(self, levels: Sequence[HierarchyLevel], taus: np.ndarray, n: int, weight):
+        """(tau_p (r, n), activations, projectors or None): the filter T updated level by level."""
+        Jmap, tau_in, tau_out = self._metric(weight)
         augmented = self.projector_type.structure == "augmented"
         accel = self.projector_type.consistency == "acceleration"
         r = len(levels)
-        taus = np.array([lv.tau for lv in levels])  # (r, n)
         X = taus if tau_in is None else taus @ tau_in.T  # torques in filter coordinates
         F = np.empty((r, n))  # filtered torques, F[i] = T_{i-1} X[i]
         F[0] = X[0]
@@ -377,13 +422,7 @@ class TaskHierarchy:
         T = None  # filter in transformed coordinates; None = identity
         projectors = [np.eye(n)] if self.compute_projectors else None
         activations = []
-        F_stacked = None
-        if augmented and not accel and projectors is None and r > 1 and all(_fully_active(lv.activation) for lv in levels[:-1]):
-            F_stacked = self._stacked_filter(X, Jt_all, norms_all, offsets)
-        if F_stacked is not None:
-            F = F_stacked
-            activations = [ones(lv.dim) for lv in levels[:-1]]
-        for i in range(r - 1 if F_stacked is None else 0):
+        for i in range(r - 1):
             lv = levels[i]
             if lv.J.shape[0] == 0:  # no rows (e.g. no pair inside d0): it claims nothing, the filter stays
                 activations.append(ones(0))
@@ -409,21 +448,7 @@ class TaskHierarchy:
             F[i + 1] = T @ X[i + 1]
             if projectors is not None:
                 projectors.append(self._projector(T, n, tau_in, tau_out))
-        tau_p = F if tau_out is None else F @ tau_out.T
-        tau = tau_p.sum(axis=0)
-        if ratios:
-            norms = np.sqrt(np.einsum("ij,ij->i", taus, taus))
-            pn = np.sqrt(np.einsum("ij,ij->i", tau_p, tau_p))
-            ratios = _readonly(np.where(norms > 0.0, pn / np.where(norms > 0.0, norms, 1.0), 1.0))
-        else:
-            ratios = None
-        return HierarchyResult(
-            tau=_readonly(tau),
-            tau_projected=_readonly(tau_p),
-            ratios=ratios,
-            projectors=None if projectors is None else tuple(_readonly(P) for P in projectors),
-            activations=tuple(activations),
-        )
+        return (F if tau_out is None else F @ tau_out.T), activations, projectors
 
     @staticmethod
     def _projector(T, n, tau_in, tau_out) -> np.ndarray:
