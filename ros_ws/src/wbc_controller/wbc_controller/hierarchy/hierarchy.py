@@ -3,7 +3,8 @@
 A stack of levels, level 1 highest. Level i contributes tau_p_i = N_i tau_i (4.3)/(4.8)
 and the command is tau = sum_i tau_p_i (4.7) with N_1 = I.
 
-Numerics (one Cholesky per cycle, recursive updates, no n x n inversion per level):
+Numerics (a stack of fully active levels: one Cholesky of the Gram matrix of all projected rows,
+``TaskHierarchy._stacked_torques``; otherwise, and for the projectors, recursive updates):
 every weighting W = L L^T used here is symmetric positive definite, so with
 J~ = J L^-T the projector of (4.15)/(4.4) factors as N = L (I - P~) L^-1 where P~ is the
 orthogonal projector onto the rows of J~. The hierarchy keeps the filter T (n, n) in
@@ -300,10 +301,11 @@ class TaskHierarchy:
         well-conditioned, from one Cholesky of the Gram matrix of all their rows; None near a rank loss.
 
         With J (k, n) the rows of every level but the last in level order, G = J W^-1 J^T = Lg Lg^T
-        is the Gram matrix of the transformed rows J~ = J L^-T, and W~ = Lg^-1 J~ their Gram-Schmidt
+        is the Gram matrix of the transformed rows J~ = J L^-T, and Q = Lg^-1 J~ their Gram-Schmidt
         orthonormalization.  The rows of the levels above level i are the first o_i rows, so the
-        augmented projector (4.11)-(4.13) is N_i = L (I - W~_<i^T W~_<i) L^-1, i.e.
-        tau_p_i = tau_i - J^T Lg^-T mask_i(Lg^-1 J W^-1 tau_i): no (n, n) product.  The leading
+        augmented projector (4.11)-(4.13) is N_i = L (I - Q_<i^T Q_<i) L^-1, i.e.
+        tau_p_i = tau_i - J^T Lg^-T mask_i(Lg^-1 J W^-1 tau_i), mask_i keeping the first o_i
+        entries: no (n, n) product.  The leading
         blocks of Lg are the Cholesky factors of the levels above, so diag(Lg) holds the Gram-Schmidt
         norm of every projected row -- ``_level_block``'s test for all levels at once.  Near a rank
         loss the caller takes the level-by-level path with its SVD.
