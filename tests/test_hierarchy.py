@@ -278,6 +278,9 @@ def test_one_factorization_of_all_levels_equals_the_level_by_level_filter(stack,
         np.testing.assert_allclose(got.tau, ref.tau, rtol=0, atol=1e-10 * scale, err_msg=case)
         np.testing.assert_allclose(got.ratios, ref.ratios, rtol=1e-9, err_msg=case)
         assert [a.tolist() for a in got.activations] == [a.tolist() for a in ref.activations], case
+        if name == "augmented_dynamic":  # the caller's M^-1 without L: the fallback factorizes M itself
+            given = TaskHierarchy(name).evaluate(levels, M=M, M_factor=(None, np.linalg.inv(M)))
+            np.testing.assert_allclose(given.tau, ref.tau, rtol=0, atol=1e-9 * scale, err_msg=case)
     assert not any(ref.activations[2])  # the dependent level dropped (by the SVD of the level-by-level path)
 
 
