@@ -282,6 +282,8 @@ class WholeBodyController:
         self._D_friction = D_f if config.friction_compensation and np.any(D_f) else None
         m = STANDING_BASE * np.array(config.admittance_mass)
         self._base_block = (np.diag(m), np.diag(1.0 / m))  # M and M^-1 of the standing base
+        self._no_rows = np.zeros((0, self.robot.nv))  # the lowest level of a torque-only cycle
+        self._no_rows.setflags(write=False)
         # gravity is added with the admittance's upper-body law, so the hierarchy gives none
         self._multi_level = MultiLevelComplianceController(coriolis_compensation=True, gravity_compensation=False)
         self._J_prev: dict[tuple[int, int], np.ndarray] = {}
@@ -447,9 +449,10 @@ class WholeBodyController:
             tau = evals[0].tau + evals[1].tau
             for e in evals[2:]:
                 tau += e.tau
+        if last and no_rows is not None:
+            return HierarchyLevel.trusted(no_rows, tau, None, name)
         if last:
-            J = no_rows if no_rows is not None else evals[0].J if len(evals) == 1 else np.concatenate([e.J for e in evals])
-            return HierarchyLevel.trusted(J, tau, None, name)
+            return HierarchyLevel.trusted(evals[0].J if len(evals) == 1 else np.concatenate([e.J for e in evals]), tau, None, name)
         Js, acts, faded = [], [], False
         for e in evals:
             m = e.J.shape[0]
@@ -481,7 +484,7 @@ class WholeBodyController:
         if multi_level:
             return (*self._combine_multi_level(active, state, evals, dt), evals)
         last = len(evals) - 1
-        no_rows = None if storages else self.robot._no_rows  # the storages read the lowest level's rows
+        no_rows = None if storages else self._no_rows  # the storages read the lowest level's rows
         levels = [self._level(level, active.spec.levels[i].name, i == last, no_rows) for i, level in enumerate(evals)]
         if self.config.joint_damping > 0.0:  # Fig. 6.3: the joint damping on the lowest level
             lowest = levels[last]

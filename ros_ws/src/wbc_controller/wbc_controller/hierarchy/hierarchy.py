@@ -48,18 +48,23 @@ except ImportError:  # pragma: no cover
 
 
 _SUCCESS = None if _eigenpy is None else _eigenpy.ComputationInfo.Success
-def _cholesky_and_inverse(W: np.ndarray, name: str) -> tuple[np.ndarray, np.ndarray]:
-    """Lower Cholesky factor L (W = L L^T) and W^-1 of a symmetric positive definite W."""
+def _cholesky(W: np.ndarray, name: str):
+    """(L, its eigenpy LLT or None) with W = L L^T, L lower triangular, of a symmetric positive definite W."""
     if _eigenpy is not None:
         llt = _eigenpy.LLT(W)
         if llt.info() == _SUCCESS:
-            return llt.matrixL(), llt.solve(identity(W.shape[0]))
+            return llt.matrixL(), llt
         raise NotPositiveDefinite(f"{name} is not positive definite")
     try:
-        L = np.linalg.cholesky(W)
+        return np.linalg.cholesky(W), None
     except np.linalg.LinAlgError as exc:
         raise NotPositiveDefinite(f"{name} is not positive definite") from exc
-    return L, np.linalg.inv(W)
+
+
+def _cholesky_and_inverse(W: np.ndarray, name: str) -> tuple[np.ndarray, np.ndarray]:
+    """Lower Cholesky factor L (W = L L^T) and W^-1 of a symmetric positive definite W."""
+    L, llt = _cholesky(W, name)
+    return L, (np.linalg.inv(W) if llt is None else llt.solve(identity(W.shape[0])))
 
 
 STRUCTURES: tuple[str, ...] = ("successive", "augmented")
@@ -254,7 +259,7 @@ class TaskHierarchy:
         if self.projector_type.consistency == "acceleration":  # N = M N^s M^-1, filter with W = I (4.42)
             return None, Winv, W
         if L is None:  # the caller gave (None, M^-1): only the level-by-level path needs L
-            L = _cholesky_and_inverse(W, "M")[0]
+            L = _cholesky(W, "M")[0]
         Linv = L.T @ Winv  # L^-1 = L^T W^-1, since W^-1 = L^-T L^-1
         return Linv.T, Linv, L
 
@@ -386,9 +391,10 @@ class TaskHierarchy:
         if (r > 1 and pt.structure == "augmented" and pt.consistency != "acceleration" and not self.compute_projectors
                 and all(_fully_active(lv.activation) for lv in levels[:-1])):
             tau_p = self._stacked_torques(levels, taus, None if weight is None else weight[2])
-            activations = [ones(lv.dim) for lv in levels[:-1]]
         if tau_p is None:
             tau_p, activations, projectors = self._level_by_level(levels, taus, n, weight)
+        else:  # every projected direction fully active
+            activations = [ones(lv.dim) for lv in levels[:-1]]
         tau = tau_p.sum(axis=0)
         if ratios:
             norms = np.sqrt(np.einsum("ij,ij->i", taus, taus))
