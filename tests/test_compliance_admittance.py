@@ -53,6 +53,28 @@ def test_admittance_is_a_first_order_low_pass():
         adm.velocity[0] = 1.0  # read-only view
 
 
+def test_coupling_from_the_coriolis_product_equals_the_one_from_C():
+    """(5.14) with C_qr r_dot given as C (r_dot, 0) (two RNEA passes, C not read) = with the matrix C."""
+    robot = RobotModel.from_yaml(CONFIG)
+    rng = np.random.default_rng(5)
+    D_qq = 5.0 * np.eye(robot.nv - 3)
+    for _ in range(3):
+        y, y_dot = robot.random_configuration(rng), rng.normal(size=robot.nv)
+        s = robot.state(y, y_dot)
+        tau_imp = 20.0 * rng.normal(size=robot.nv)
+        u = np.zeros(robot.nv)
+        u[:3] = y_dot[:3]
+        outs = []
+        for C, C_r_dot in ((s.C, None), (None, s.coriolis_product(u, physical=True))):
+            ctrl = AdmittanceImpedanceController(CRITICAL_ADMITTANCE)
+            ctrl.admittance.reset(y_dot[:3])
+            outs.append(ctrl.update(s.M, C, s.g, y_dot, tau_imp, 1.0, D_qq, dt=1e-3, C_r_dot=C_r_dot))
+        coupling = s.C[3:, :3] @ y_dot[:3]
+        assert np.max(np.abs(coupling)) > 0.1  # the term is there to be compared
+        np.testing.assert_allclose(outs[1].tau_comp, outs[0].tau_comp, rtol=0, atol=1e-12 * np.max(np.abs(s.C)))
+        np.testing.assert_allclose(outs[1].tau_q, outs[0].tau_q, rtol=0, atol=1e-12 * np.max(np.abs(s.C)))
+
+
 @pytest.mark.parametrize("compensate", [True, False])
 def test_storage_rate_equals_5_22_only_with_compensation(compensate):
     """Ideal closed loop (5.6) (r_dot = r_dot_des) on the Justin model: dV/dt of (5.21) vs (5.22)."""

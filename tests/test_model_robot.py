@@ -233,6 +233,11 @@ def test_closed_loop_inertia_of_an_admittance_base(robot):
         assert np.allclose(st.M_inv @ st.M, np.eye(robot.nv), atol=1e-9)
         assert np.allclose(st.M_cholesky @ st.M_cholesky.T, st.M, atol=1e-9)
         assert np.array_equal(st.C_physical, C_phys)
+        u = rng.normal(size=robot.nv)  # C u by two RNEA passes, without forming C
+        scale = np.max(np.abs(C_phys)) * np.max(np.abs(u))
+        assert np.max(np.abs(st.coriolis_product(u, physical=True) - C_phys @ u)) < 1e-12 * scale
+        assert np.max(np.abs(phys.coriolis_product(u) - C_phys @ u)) < 1e-12 * scale
+        assert np.max(np.abs(st.coriolis_product(u) - st.C @ u)) < 1e-12 * scale
 
         def M_bar(z):
             return robot.state(z, base_inertia=m_adm).M.copy()

@@ -562,8 +562,13 @@ class WholeBodyController:
                 tau_h = (1.0 - progress) * old + progress * tau_h
         V_total = float(sum(V for _, V, _ in level_storages))
         tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
-        out = self.admittance.update(state.M_physical, state.C_physical, state.g, y_dot, tau_h, V_total, self._D_qq_law, dt,
-                                     storage=report)
+        C_r_dot = None  # C_qr r_dot of (5.14) from two RNEA passes instead of the (n, n) Coriolis matrix
+        if self.admittance.compensate:
+            u = np.zeros(self.robot.nv)
+            u[:N_BASE] = state.y_dot[:N_BASE]
+            C_r_dot = state.coriolis_product(u, physical=True)
+        out = self.admittance.update(state.M_physical, None, state.g, y_dot, tau_h, V_total, self._D_qq_law, dt,
+                                     storage=report, C_r_dot=C_r_dot)
         tau_q = out.tau_q
         if self._D_friction is not None:  # the joints' viscous friction, compensated like gravity
             tau_q = tau_q + self._D_friction.dot(state.y_dot[N_BASE:])

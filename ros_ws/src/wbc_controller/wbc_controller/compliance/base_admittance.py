@@ -96,6 +96,7 @@ class BaseAdmittance:
         self.params = params
         self._m = np.asarray(params.mass)
         self._d = np.asarray(params.damping)
+        self._md = tuple((float(m), float(d)) for m, d in zip(params.mass, params.damping))  # for the float step
         self._v = np.zeros(N_BASE)
         self._decay_dt, self._decay = None, None
         self.reset(r_dot_des)
@@ -123,17 +124,19 @@ class BaseAdmittance:
         """
         if not dt > 0:
             raise InvalidParameter("dt", f"must be > 0, got {dt}")
-        a = self.acceleration(tau_r_vir, tau_r_ext)
-        self._advance(a, dt)
+        f = np.asarray(tau_r_vir, dtype=float) + (0.0 if tau_r_ext is None else np.asarray(tau_r_ext, dtype=float))
+        a = self._advance(f.reshape(N_BASE).tolist(), dt)
         return AdmittanceStep(base_velocity_command=readonly(self._v), r_ddot=readonly(a))
 
-    def _advance(self, a: np.ndarray, dt: float) -> None:
-        """The exact step of ``step`` for the acceleration ``a`` (5.15) of the current r_dot_des."""
-        f = a * self._m + self._d * self._v
+    def _advance(self, f: list[float], dt: float) -> list[float]:
+        """The exact step of ``step`` for the force ``f`` (3 floats: float arithmetic, no 3-vector numpy
+        calls in the control cycle); returns r_ddot (5.15) at the r_dot_des before the step."""
         if dt != self._decay_dt:  # e^{-dt/T}, once per period
-            self._decay_dt, self._decay = dt, np.exp(-dt * self._d / self._m)
-        decay = self._decay
-        self._v = decay * self._v + (1.0 - decay) * f / self._d
+            self._decay_dt, self._decay = dt, np.exp(-dt * self._d / self._m).tolist()
+        v = self._v.tolist()
+        a = [(fi - d * vi) / m for fi, vi, (m, d) in zip(f, v, self._md)]  # (5.15)
+        self._v = np.array([e * vi + (1.0 - e) * fi / d for e, fi, vi, (_, d) in zip(self._decay, f, v, self._md)])
+        return a
 
 
 def impedance_torque(J: np.ndarray, x_err: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, float]:
@@ -204,6 +207,7 @@ class AdmittanceImpedanceController:
         dt: float,
         tau_r_ext=None,
         storage: bool = True,
+        C_r_dot: np.ndarray | None = None,
     ) -> AdmittanceControlOutput:
         """Compute the upper-body torques, then advance the admittance by ``dt`` [s].
 
@@ -211,6 +215,9 @@ class AdmittanceImpedanceController:
         (5.10) (e.g. :func:`impedance_torque`, summed over tasks); ``D_qq`` (n_q, n_q) upper-body
         damping (5.11); ``tau_r_ext`` measured base wrench (zero if the base has no sensor).
         ``storage=False`` skips (5.21), (5.22): storage, kinetic and storage_rate are NaN then.
+        ``C_r_dot`` (n,): C (r_dot, 0) when the caller has it without C (e.g.
+        ``RobotState.coriolis_product``, two RNEA passes instead of the (n, n) matrix); its q rows are
+        the C_qr r_dot of (5.14), and ``C`` is then not read (may be None).
         """
         n_r = N_BASE
         if not dt > 0:
@@ -219,11 +226,15 @@ class AdmittanceImpedanceController:
         tau_imp = np.asarray(tau_imp, dtype=float)
         tau_r_vir = readonly(tau_imp[:n_r])  # (5.12): base part of the impedance
         adm = self.admittance
-        r_ddot = adm.acceleration(tau_r_vir, tau_r_ext)  # (5.15)
+        f = tau_imp[:n_r].tolist()
+        if tau_r_ext is not None:
+            f = [a + b for a, b in zip(f, np.asarray(tau_r_ext, dtype=float).reshape(n_r).tolist())]
         r_dot, q_dot = y_dot[:n_r], y_dot[n_r:]
+        r_ddot = np.array(adm._advance(f, dt))  # (5.15), then the admittance (5.1) advanced by dt
         comp = None
         if self.compensate:
-            comp = M[n_r:, :n_r] @ r_ddot + C[n_r:, :n_r] @ r_dot  # (5.14) without g_q
+            coupling = C[n_r:, :n_r] @ r_dot if C_r_dot is None else np.asarray(C_r_dot, dtype=float)[n_r:]
+            comp = M[n_r:, :n_r] @ r_ddot + coupling  # (5.14) without g_q
         if self.gravity_compensation:
             g_q = np.asarray(g, dtype=float)[n_r:]
             comp = g_q.copy() if comp is None else comp + g_q
@@ -235,7 +246,6 @@ class AdmittanceImpedanceController:
             rate = -(r_dot @ self._D_adm @ r_dot + q_dot @ D_qq @ q_dot)  # (5.22), tau_ext = 0
         else:
             kin = rate = math.nan
-        adm._advance(r_ddot, dt)
         for a in (r_ddot, comp, tau_q):
             a.setflags(write=False)
         out = _new(AdmittanceControlOutput)  # = AdmittanceControlOutput(...), without the frozen setattr

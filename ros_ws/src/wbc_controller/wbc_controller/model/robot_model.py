@@ -106,6 +106,8 @@ class RobotModel:
         # Scratch buffers reused by RobotState (one state per cycle).
         self._data = self.model.createData()
         self._aux_data = self.model.createData()  # scratch of RobotState.coriolis_product (RNEA)
+        self._zero_v_pin = np.zeros(self.model.nv)
+        self._zero_v_pin.setflags(write=False)
         self._geom_data = self.create_geometry_data()
         self._cycle = 0
         self._eye = np.eye(self.nv)

@@ -238,21 +238,27 @@ class RobotState:
         pin.computeCoriolisMatrix(self.robot.model, data, self.q_pin, v_pin)
         return self.robot._ST.dot(data.C).dot(self.robot.S)
 
-    def coriolis_product(self, u: np.ndarray) -> np.ndarray:
-        """(n,) C(y, y_dot) u of this state's C (C_bar with ``base_inertia``) without forming C: the
-        Christoffel form is symmetric, C(v) u = C(u) v, so C(v) u = (h(v + u) - h(v - u)) / 4 with
-        h(v) = C(v) v from two RNEA passes (gravity cancels; base velocities zeroed for C_bar)."""
+    def coriolis_product(self, u: np.ndarray, physical: bool = False) -> np.ndarray:
+        """(n,) C(y, y_dot) u of this state's C (C_bar with ``base_inertia``; the robot's own
+        ``C_physical`` with ``physical=True``) without forming C: the Christoffel form is symmetric,
+        C(v) u = C(u) v, so C(v) u = (h(v + u) - h(v - u)) / 4 with h(v) = C(v) v from two RNEA
+        passes (gravity cancels; base velocities zeroed for C_bar)."""
         robot = self.robot
-        v, u = self.y_dot, np.asarray(u, dtype=float)
-        if self._n_bar:
-            v, u = v.copy(), u.copy()
-            v[:self._n_bar] = u[:self._n_bar] = 0.0
-        S, zero, data = robot.S, np.zeros(robot.model.nv), robot._aux_data
-        h_plus = pin.rnea(robot.model, data, self.q_pin, S.dot(v + u), zero).copy()
-        h_minus = pin.rnea(robot.model, data, self.q_pin, S.dot(v - u), zero)
+        u = np.asarray(u, dtype=float)
+        nb = 0 if physical else self._n_bar
+        if nb:
+            v, u = self.y_dot.copy(), u.copy()
+            v[:nb] = u[:nb] = 0.0
+            v_pin = robot.S.dot(v)
+        else:
+            v_pin = self.v_pin  # S y_dot
+        su = robot.S.dot(u)
+        model, data, zero = robot.model, robot._aux_data, robot._zero_v_pin
+        h_plus = pin.rnea(model, data, self.q_pin, v_pin + su, zero)  # rnea returns a copy of data.tau
+        h_minus = pin.rnea(model, data, self.q_pin, v_pin - su, zero)
         out = robot._ST.dot(h_plus - h_minus) * 0.25
-        if self._n_bar:
-            out[:self._n_bar] = 0.0
+        if nb:
+            out[:nb] = 0.0
         return out
 
     @property
