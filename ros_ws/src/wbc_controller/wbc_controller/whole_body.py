@@ -443,8 +443,7 @@ class WholeBodyController:
         with ``no_rows`` ((0, n)) not even its rows -- they claim no null space, so a cycle that
         needs only the torques does not stack them."""
         if len(evals) == 1:
-            e = evals[0]
-            tau = e.tau
+            tau = evals[0].tau
         else:
             tau = evals[0].tau + evals[1].tau
             for e in evals[2:]:

@@ -114,8 +114,7 @@ class BaseAdmittance:
 
     def acceleration(self, tau_r_vir, tau_r_ext=None) -> np.ndarray:
         """r_ddot = M_adm^-1 (tau_r_vir + tau_r_ext - D_adm r_dot_des), eq. (5.15)."""
-        f = np.asarray(tau_r_vir, dtype=float) + (0.0 if tau_r_ext is None else np.asarray(tau_r_ext, dtype=float))
-        return (f - self._d * self._v) / self._m
+        return np.array(self._acceleration(_force(tau_r_vir, tau_r_ext), self._v.tolist()))
 
     def step(self, tau_r_vir, dt: float, tau_r_ext=None) -> AdmittanceStep:
         """Advance (5.1) by ``dt`` [s] with the force held over the step (exact first-order solution).
@@ -124,8 +123,7 @@ class BaseAdmittance:
         """
         if not dt > 0:
             raise InvalidParameter("dt", f"must be > 0, got {dt}")
-        f = np.asarray(tau_r_vir, dtype=float) + (0.0 if tau_r_ext is None else np.asarray(tau_r_ext, dtype=float))
-        a = self._advance(f.reshape(N_BASE).tolist(), dt)
+        a = self._advance(_force(tau_r_vir, tau_r_ext), dt)
         return AdmittanceStep(base_velocity_command=readonly(self._v), r_ddot=readonly(a))
 
     def _advance(self, f: list[float], dt: float) -> list[float]:
@@ -134,9 +132,21 @@ class BaseAdmittance:
         if dt != self._decay_dt:  # e^{-dt/T}, once per period
             self._decay_dt, self._decay = dt, np.exp(-dt * self._d / self._m).tolist()
         v = self._v.tolist()
-        a = [(fi - d * vi) / m for fi, vi, (m, d) in zip(f, v, self._md)]  # (5.15)
+        a = self._acceleration(f, v)
         self._v = np.array([e * vi + (1.0 - e) * fi / d for e, fi, vi, (_, d) in zip(self._decay, f, v, self._md)])
         return a
+
+    def _acceleration(self, f: list[float], v: list[float]) -> list[float]:
+        """(5.15) on floats: r_ddot_i = (f_i - d_i v_i) / m_i for the force ``f`` at r_dot_des = ``v``."""
+        return [(fi - d * vi) / m for fi, vi, (m, d) in zip(f, v, self._md)]
+
+
+def _force(tau_r_vir, tau_r_ext=None) -> list[float]:
+    """tau_r_vir + tau_r_ext (3 floats; no external wrench: None) -- the right-hand side of (5.1)."""
+    f = np.asarray(tau_r_vir, dtype=float).reshape(N_BASE).tolist()
+    if tau_r_ext is not None:
+        f = [a + b for a, b in zip(f, np.asarray(tau_r_ext, dtype=float).reshape(N_BASE).tolist())]
+    return f
 
 
 def impedance_torque(J: np.ndarray, x_err: np.ndarray, K: np.ndarray) -> tuple[np.ndarray, float]:
@@ -226,11 +236,8 @@ class AdmittanceImpedanceController:
         tau_imp = np.asarray(tau_imp, dtype=float)
         tau_r_vir = readonly(tau_imp[:n_r])  # (5.12): base part of the impedance
         adm = self.admittance
-        f = tau_imp[:n_r].tolist()
-        if tau_r_ext is not None:
-            f = [a + b for a, b in zip(f, np.asarray(tau_r_ext, dtype=float).reshape(n_r).tolist())]
         r_dot, q_dot = y_dot[:n_r], y_dot[n_r:]
-        r_ddot = np.array(adm._advance(f, dt))  # (5.15), then the admittance (5.1) advanced by dt
+        r_ddot = np.array(adm._advance(_force(tau_r_vir, tau_r_ext), dt))  # (5.15), then (5.1) advanced by dt
         comp = None
         if self.compensate:
             coupling = C[n_r:, :n_r] @ r_dot if C_r_dot is None else np.asarray(C_r_dot, dtype=float)[n_r:]
