@@ -33,10 +33,26 @@ if [ "$system_ros" = 1 ]; then
   python=python3
   say "using the sourced system ROS 2 Jazzy ($(command -v python3))"
 else
-  python="$(command -v python3.11 || true)"
+  # WBC_PYTHON, else the distribution's CPython 3.11 if it can make virtualenvs, else the first
+  # python3.11 on PATH. The distribution's build (Debian's: PGO and LTO, libpython linked into the
+  # executable) runs the controller cycle about 15 % faster than a default pyenv build
+  # (--enable-shared, no PGO) that a pyenv shim puts first on PATH: the control loop is
+  # interpreter-bound.
+  python="${WBC_PYTHON:-}"
+  if [ -z "$python" ]; then
+    if [ -x /usr/bin/python3.11 ] && /usr/bin/python3.11 -c 'import ensurepip, venv' >/dev/null 2>&1; then
+      python=/usr/bin/python3.11
+    else
+      python="$(command -v python3.11 || true)"
+    fi
+  fi
   [ -n "$python" ] || die "CPython 3.11 is required (the ROS 2 Jazzy wheels are built for cp311); \
 install it (Debian: apt-get install python3.11 python3.11-venv) and run again"
+  "$python" -c 'import sys; sys.exit(sys.version_info[:2] != (3, 11))' 2>/dev/null \
+    || die "$python is not CPython 3.11 (the ROS 2 Jazzy wheels are built for cp311)"
 fi
+# The interpreter a virtualenv was made from (its base), to notice a change of interpreter.
+base_python() { "$1" -c 'import os, sys; print(os.path.realpath(sys._base_executable))' 2>/dev/null || true; }
 for tool in cmake make cc; do
   command -v "$tool" >/dev/null || die "'$tool' is required to build wbc_msgs (Debian: apt-get install cmake build-essential)"
 done
@@ -45,6 +61,14 @@ done
 deps_stamp="$venv/.wbc-deps"
 deps_key="$(cat "$lock" "$root/requirements.in" | sha256sum | cut -c1-16)-system_ros=$system_ros"
 if [ -n "${WBC_FORCE_SETUP:-}" ]; then rm -rf "$venv" "$ws/build" "$ws/install"; fi
+if [ -x "$venv/bin/python" ]; then
+  made_from="$(base_python "$venv/bin/python")"
+  if [ "$made_from" != "$(base_python "$python")" ]; then
+    # a fresh virtualenv, and a clean build: the compiled interfaces follow the interpreter's headers
+    say "the virtualenv $venv was made from ${made_from:-an unknown interpreter}; making it again from $python"
+    rm -rf "$venv" "$ws/build" "$ws/install"
+  fi
+fi
 if [ "$(cat "$deps_stamp" 2>/dev/null)" != "$deps_key" ]; then
   if [ ! -x "$venv/bin/python" ]; then
     say "creating the virtualenv $venv"
