@@ -12,7 +12,7 @@ import numpy as np
 
 TORSO_COUPLING_S: np.ndarray = np.array([[1.0, 0.0], [0.0, 1.0], [-1.0, -1.0]])
 """Coupling map (3, 2) from (q_t2, q_t3) to (q_t2, q_t3, q_t4), from (3.41) with constant 0."""
-TORSO_COUPLING_S.setflags(write=False)
+TORSO_COUPLING_S.setflags(False)
 
 
 def coupled_torso_torques(

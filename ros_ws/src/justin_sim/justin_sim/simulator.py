@@ -64,7 +64,7 @@ def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
 
 def _readonly(a: np.ndarray) -> np.ndarray:
     a = np.array(a, dtype=float)
-    a.setflags(write=False)
+    a.setflags(False)
     return a
 
 

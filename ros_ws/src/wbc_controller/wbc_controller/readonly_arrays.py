@@ -1,4 +1,9 @@
-"""Shared read-only constant arrays for the per-cycle paths (one allocation per size, ever)."""
+"""Shared read-only constant arrays for the per-cycle paths (one allocation per size, ever).
+
+The package marks arrays read-only with ``a.setflags(False)`` (the positional form of
+``write=False``): numpy parses the keyword at about the cost of the call itself, and the control
+cycle makes ~50 such calls.
+"""
 
 from __future__ import annotations
 
@@ -13,7 +18,7 @@ def identity(n: int) -> np.ndarray:
     eye = _IDENTITY.get(n)
     if eye is None:
         eye = _IDENTITY[n] = np.eye(n)
-        eye.setflags(write=False)
+        eye.setflags(False)
     return eye
 
 
@@ -22,5 +27,5 @@ def ones(m: int) -> np.ndarray:
     one = _ONES.get(m)
     if one is None:
         one = _ONES[m] = np.ones(m)
-        one.setflags(write=False)
+        one.setflags(False)
     return one

@@ -283,7 +283,7 @@ class WholeBodyController:
         m = STANDING_BASE * np.array(config.admittance_mass)
         self._base_block = (np.diag(m), np.diag(1.0 / m))  # M and M^-1 of the standing base
         self._no_rows = np.zeros((0, self.robot.nv))  # the lowest level of a torque-only cycle
-        self._no_rows.setflags(write=False)
+        self._no_rows.setflags(False)
         # gravity is added with the admittance's upper-body law, so the hierarchy gives none
         self._multi_level = MultiLevelComplianceController(coriolis_compensation=True, gravity_compensation=False)
         self._J_prev: dict[tuple[int, int], np.ndarray] = {}

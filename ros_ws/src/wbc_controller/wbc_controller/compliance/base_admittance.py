@@ -109,7 +109,7 @@ class BaseAdmittance:
     def velocity(self) -> np.ndarray:
         """r_dot_des (3,), read-only view."""
         v = self._v.view()
-        v.setflags(write=False)
+        v.setflags(False)
         return v
 
     def acceleration(self, tau_r_vir, tau_r_ext=None) -> np.ndarray:
@@ -254,7 +254,7 @@ class AdmittanceImpedanceController:
         else:
             kin = rate = math.nan
         for a in (r_ddot, comp, tau_q):
-            a.setflags(write=False)
+            a.setflags(False)
         out = _new(AdmittanceControlOutput)  # = AdmittanceControlOutput(...), without the frozen setattr
         out.__dict__.update(tau_r_vir=tau_r_vir, tau_q=tau_q, tau_comp=comp, r_ddot=r_ddot, storage=float(kin + V_imp),
                             kinetic=float(kin), potential=float(V_imp), storage_rate=float(rate),

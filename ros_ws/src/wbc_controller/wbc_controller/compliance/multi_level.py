@@ -254,7 +254,7 @@ def _slices(sizes: Sequence[int]) -> tuple[slice, ...]:
 
 def _freeze(a: np.ndarray) -> np.ndarray:
     """Mark an array this module created as read-only (no copy)."""
-    a.setflags(write=False)
+    a.setflags(False)
     return a
 
 

@@ -14,7 +14,7 @@ import numpy as np
 def readonly(a: np.ndarray) -> np.ndarray:
     """A read-only float copy of ``a``."""
     out = np.array(a, dtype=float)
-    out.setflags(write=False)
+    out.setflags(False)
     return out
 
 

@@ -102,7 +102,7 @@ def _fully_active(a: np.ndarray | None) -> bool:
 
 
 def _readonly(a: np.ndarray) -> np.ndarray:
-    a.setflags(write=False)
+    a.setflags(False)
     return a
 
 

@@ -107,17 +107,17 @@ class RobotModel:
         self._data = self.model.createData()
         self._aux_data = self.model.createData()  # scratch of RobotState.coriolis_product (RNEA)
         self._zero_v_pin = np.zeros(self.model.nv)
-        self._zero_v_pin.setflags(write=False)
+        self._zero_v_pin.setflags(False)
         self._geom_data = self.create_geometry_data()
         self._cycle = 0
         self._eye = np.eye(self.nv)
         self._ones_2n = np.ones(2 * self.nv)
         self._no_rows = np.zeros((0, self.nv))  # J_d of no collision pair
-        self._no_rows.setflags(write=False)
+        self._no_rows.setflags(False)
         self._ST = np.ascontiguousarray(self.S.T)
         # viscous joint friction of the model file (MJCF joint damping, URDF <dynamics damping>) in y
         self.viscous_friction = self._ST.dot(np.diag(self.model.damping)).dot(self.S)
-        self.viscous_friction.setflags(write=False)
+        self.viscous_friction.setflags(False)
         self._inertias0 = [inertia.copy() for inertia in self.model.inertias]  # without payloads
         self._strict_lower = np.tril(np.ones((self.model.nv, self.model.nv)), -1)
         # support[j, i] = 1 if Pinocchio coordinate i moves joint j: getJointJacobian(j, WORLD)
@@ -127,11 +127,11 @@ class RobotModel:
             for s_ in self.model.supports[j]:
                 if s_ > 0:
                     support[j, self.model.idx_vs[s_]] = 1.0
-        support.setflags(write=False)
+        support.setflags(False)
         self.joint_support = support
         # (n_pairs, 2, n_pin): support columns of the parent joints of both volumes of every pair
         self.pair_joint_support = support[self.geom_parent_joints[self.pair_geoms]]
-        self.pair_joint_support.setflags(write=False)
+        self.pair_joint_support.setflags(False)
         # Largest distance any self-collision task of this robot queries: RobotState computes the
         # collision pairs once per cycle at this distance and filters it for smaller queries.
         self.collision_query_distance = 0.0
@@ -207,8 +207,8 @@ class RobotModel:
                 s0[i] = c.offset
             else:
                 S[i, y_idx[name]] = 1.0
-        S.setflags(write=False)
-        s0.setflags(write=False)
+        S.setflags(False)
+        s0.setflags(False)
         self.S, self.s0 = S, s0
         self.nv = n
         self.n_base = 3 if config.base.type == "planar" else 0
@@ -225,8 +225,8 @@ class RobotModel:
         for name, (a, b) in config.joint_limits.items():
             i = self.joint_index(name, key=f"robot.joint_limits.{name}")
             lo[i], hi[i] = a, b
-        lo.setflags(write=False)
-        hi.setflags(write=False)
+        lo.setflags(False)
+        hi.setflags(False)
         self.lower, self.upper = lo, hi
 
     def _build_collision_pairs(self, config: RobotConfig) -> None:
@@ -305,7 +305,7 @@ class RobotModel:
                 W[p, model.idx_vs[k]] += lever(k, ga)
             for k in sb - sa:
                 W[p, model.idx_vs[k]] += lever(k, gb)
-        W.setflags(write=False)
+        W.setflags(False)
         return W
 
     def request_collision_distance(self, d_max: float) -> None:

@@ -26,7 +26,7 @@ _WORLD_CONVENTION = pin.Convention.WORLD
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
-    a.setflags(write=False)
+    a.setflags(False)
     return a
 
 
@@ -35,11 +35,11 @@ def _ro(a: np.ndarray) -> np.ndarray:
 LEVI_CIVITA = np.zeros((3, 3, 3))
 for _i, _j, _k in ((0, 1, 2), (1, 2, 0), (2, 0, 1)):
     LEVI_CIVITA[_i, _j, _k], LEVI_CIVITA[_i, _k, _j] = 1.0, -1.0
-LEVI_CIVITA.setflags(write=False)
+LEVI_CIVITA.setflags(False)
 
 
 _ONES3 = np.ones(3)
-_ONES3.setflags(write=False)
+_ONES3.setflags(False)
 
 
 def skew(p: np.ndarray) -> np.ndarray:
@@ -94,7 +94,7 @@ def _base_inertia(value, nb: int) -> np.ndarray:
     m = np.array(value, dtype=float).reshape(-1)
     if nb == 0 or m.shape != (nb,) or not (np.all(np.isfinite(m)) and np.all(m > 0.0)):
         raise StateError(f"base_inertia: expected {nb} finite values > 0 for the planar base, got {value!r}")
-    m.setflags(write=False)
+    m.setflags(False)
     if isinstance(value, tuple) and all(type(v) in (float, int) for v in value):  # immutable: recognised by identity
         _base_inertia_cache = (value, m)
     return m
@@ -147,8 +147,8 @@ class RobotState:
             raise StateError(f"expected y, y_dot of size {n}, got {y.shape} and {y_dot.shape}")
         if not math.isfinite(y.dot(y) + y_dot.dot(y_dot)):
             raise StateError("non-finite entries in y or y_dot")
-        y.setflags(write=False)
-        y_dot.setflags(write=False)
+        y.setflags(False)
+        y_dot.setflags(False)
         self.robot = robot
         self.y, self.y_dot = y, y_dot
         model = robot.model
@@ -163,8 +163,8 @@ class RobotState:
         S = robot.S
         q = S.dot(y) + robot.s0
         v = S.dot(y_dot)
-        q.setflags(write=False)
-        v.setflags(write=False)
+        q.setflags(False)
+        v.setflags(False)
         self.q_pin, self.v_pin = q, v
         # One pass each, all in C++ (the minimal set for what the tasks read):
         # * crba (WORLD convention): placements oMi, joint Jacobians data.J (WORLD) and M; the
@@ -193,7 +193,7 @@ class RobotState:
         self._llt = eigenpy.LLT(M)
         M_inv = self._llt.solve(robot._eye)
         for a in (M, M_phys, g, M_inv):
-            a.setflags(write=False)
+            a.setflags(False)
         self.M, self.g, self.M_inv, self.M_physical = M, g, M_inv, M_phys
         self._C = self._C_phys = self._L = None
         self._frame_J: dict[tuple[int, int], np.ndarray] = {}
@@ -293,7 +293,7 @@ class RobotState:
         if J is None:
             fid = frame if isinstance(frame, int) else self.robot.frame_id(frame)
             J = pin.getFrameJacobian(self.robot.model, self.data, fid, reference_frame).dot(self.robot.S)
-            J.setflags(write=False)
+            J.setflags(False)
             self._frame_J[key] = J
         return J
 
@@ -388,7 +388,7 @@ class RobotState:
                 full = self._collisions[d_q] = self._narrow_phase(d_q)
             res = full
             if d_q != d_max:
-                sel = np.nonzero(full.distance < d_max)[0]
+                sel = (full.distance < d_max).nonzero()[0]
                 self._collision_sel[d_max] = (d_q, sel)
                 if not sel.size:
                     res = _empty_collisions(full.n_checked)
@@ -415,7 +415,7 @@ class RobotState:
         if cache.q is not None:
             cache.bound += robot.pair_lipschitz.dot(np.abs(q - cache.q))
         cache.q = q
-        cand = np.flatnonzero(cache.d - cache.bound < d_max)
+        cand = (cache.d - cache.bound < d_max).nonzero()[0]  # the method: no Python wrapper of np.flatnonzero
         cand_l = cand.tolist()
         if not cand_l:
             return _EMPTY

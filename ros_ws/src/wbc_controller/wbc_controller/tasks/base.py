@@ -104,7 +104,7 @@ def make_evaluation(
     tau = F.dot(J)  # J^T F
     arrays = [x, J, x_dot, F, tau, K, D] + ([activation] if activation is not None else [])
     for a in arrays:
-        a.setflags(write=False)
+        a.setflags(False)
     return new_evaluation(name, x, J, x_dot, F, tau, float(potential), float(error_norm), K, D, activation)
 
 
@@ -143,7 +143,7 @@ def empty_rows_evaluation(name: str, n: int) -> TaskEvaluation:
     """A constant, read-only evaluation with no rows (a distance task with no pair inside d0)."""
     z = [np.zeros(0), np.zeros((0, n)), np.zeros(n), np.zeros((0, 0))]
     for a in z:
-        a.setflags(write=False)
+        a.setflags(False)
     return TaskEvaluation(name, z[0], z[1], z[0], z[0], z[2], 0.0, float("inf"), z[3], z[3], ones_readonly(0))
 
 
@@ -167,7 +167,7 @@ def distance_rows_evaluation(name: str, x: np.ndarray, J: np.ndarray, w: np.ndar
     tau = F.dot(J)
     (K, D), act = diag_pair_readonly(k_loc, cd), ones_readonly(k)
     for a in (x_dot, F, tau):
-        a.setflags(write=False)
+        a.setflags(False)
     return new_evaluation(name, x, J, x_dot, F, tau, float(F_sca.dot(sgap)) / 3.0,  # sum of (3.8)
                           min(x.tolist()), K, D, act)  # error_norm: the closest distance [m]
 
@@ -186,7 +186,7 @@ def diag_pair_readonly(a, b) -> tuple[np.ndarray, np.ndarray]:
     m = len(a)
     KD = np.zeros((2, m, m))
     KD.reshape(2, -1)[:, :: m + 1] = (a, b)
-    KD.setflags(write=False)
+    KD.setflags(False)
     return KD[0], KD[1]
 
 

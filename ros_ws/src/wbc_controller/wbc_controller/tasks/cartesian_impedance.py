@@ -141,7 +141,7 @@ class CartesianImpedance(Task):
             raise ConfigError(f"{self.name}.stiffness", "stiffnesses must be > 0")
         self.k = np.concatenate([kt, kr])
         self.K = np.diag(self.k)
-        self.K.setflags(write=False)
+        self.K.setflags(False)
         self.xi = check_damping_ratio(damping_ratio, f"{self.name}.damping_ratio")
         flo, fhi = _limits(force_limits, f"{self.name}.force_limits")
         tlo, thi = _limits(torque_limits, f"{self.name}.torque_limits")
@@ -238,12 +238,12 @@ class CartesianImpedance(Task):
         tau = F.dot(J)  # J^T F
         if self.feedforward and (self._target_velocity is not None or self._target_acceleration is not None):
             tau = tau + self._feedforward_torque(state, Jl, self._target.rotation @ R_e)
-        x.setflags(write=False)
-        J.setflags(write=False)
-        x_dot.setflags(write=False)
-        F.setflags(write=False)
-        tau.setflags(write=False)
-        D.setflags(write=False)
+        x.setflags(False)
+        J.setflags(False)
+        x_dot.setflags(False)
+        F.setflags(False)
+        tau.setflags(False)
+        D.setflags(False)
         return new_evaluation(
             self.name,
             x,

@@ -79,7 +79,7 @@ class EndStops(Task):
             raise ConfigError(f"{name}.stiffness", "stiffness must be > 0")
         self.xi = check_damping_ratio(damping_ratio, f"{name}.damping_ratio")
         self.J = np.ascontiguousarray(robot.S[self.rows])  # (m, n): q_i = S_i y + s0_i
-        self.J.setflags(write=False)
+        self.J.setflags(False)
         # q = S[rows] y + s0[rows] and J y_dot are the rows of the state's q_pin, v_pin (exactly):
         # a slice (read-only views) for a contiguous ascending range of rows
         r0 = rows[0]
@@ -87,7 +87,7 @@ class EndStops(Task):
         self._sel = self.rows if self._copies else slice(r0, r0 + m)
         self._zm, self._zn, self._zmm = np.zeros(m), np.zeros(robot.nv), np.zeros((m, m))
         for a in (self._zm, self._zn, self._zmm):
-            a.setflags(write=False)
+            a.setflags(False)
 
     def evaluate(self, state: RobotState) -> TaskEvaluation:
         q = state.q_pin[self._sel]  # S_i y + s0_i
@@ -95,8 +95,8 @@ class EndStops(Task):
         if not np.count_nonzero(e):  # every joint inside its free range: V = 0, F = 0 (fast path)
             x_dot = state.v_pin[self._sel]  # J y_dot
             if self._copies:  # fancy indexing copied: hand out read-only arrays
-                q.setflags(write=False)
-                x_dot.setflags(write=False)
+                q.setflags(False)
+                x_dot.setflags(False)
             return new_evaluation(self.name, q, self.J, x_dot, self._zm, self._zn, 0.0, 0.0, self._zmm, self._zmm, self._zm)
         active = e != 0.0
         grad = 2.0 * self.k * e  # dV/dq (3.58)

@@ -53,11 +53,11 @@ class JointImpedance(Task):
         self.k = k
         self._neg_k = -k
         self.K = np.diag(k)
-        self.K.setflags(write=False)
+        self.K.setflags(False)
         self.xi = check_damping_ratio(damping_ratio, f"{name}.damping_ratio")
         self.J = np.zeros((m, robot.nv))
         self.J[np.arange(m), self.idx] = 1.0
-        self.J.setflags(write=False)
+        self.J.setflags(False)
         # Per-cycle index: a slice (views, no copies) if idx is a contiguous ascending range.
         i0 = int(self.idx[0])
         if np.array_equal(self.idx, np.arange(i0, i0 + m)):
@@ -90,6 +90,6 @@ class JointImpedance(Task):
         tau = np.zeros(self.robot.nv)
         tau[sel] = F  # J^T F
         for a in (x, x_dot, F, tau, D):
-            a.setflags(write=False)
+            a.setflags(False)
         V = -0.5 * float(x.dot(f_spring))  # 1/2 x^T K x
         return new_evaluation(self.name, x, self.J, x_dot, F, tau, V, math.sqrt(x.dot(x)), self.K, D, None)

@@ -63,7 +63,7 @@ class Manipulability(Task):
         self._one, self._zero = np.ones(1), np.zeros(1)
         self._zero_row, self._zero_tau = np.zeros((1, robot.nv)), np.zeros(robot.nv)
         for a in (self._K_active, self._zero11, self._one, self._zero, self._zero_row, self._zero_tau):
-            a.setflags(write=False)
+            a.setflags(False)
         npin = robot.model.nv
         self._suffix = np.tril(np.ones((npin, npin)), -1)  # (R @ suffix)[:, b] = sum_{j > b} R[:, j]
         # Columns that are plain Pinocchio coordinates (the usual case: one arm): J S_cols is a
@@ -146,22 +146,22 @@ class Manipulability(Task):
         F = f - d * xd  # (3.57)
         tau = grad_m * F
         xs = np.array([m, xd, F])  # x, x_dot, F as read-only views of one array
-        xs.setflags(write=False)
+        xs.setflags(False)
         x, x_dot, Fa = xs[0:1], xs[1:2], xs[2:3]
         if active:
             K, D, act = self._K_active, np.array([[d]]), self._one
-            D.setflags(write=False)
+            D.setflags(False)
         else:
             K = D = self._zero11
             act = self._zero
-        Jm.setflags(write=False)
-        tau.setflags(write=False)
+        Jm.setflags(False)
+        tau.setflags(False)
         return new_evaluation(self.name, x, Jm, x_dot, Fa, tau, self.k * e * e, abs(e), K, D, act)
 
     def _inactive(self, m: float) -> TaskEvaluation:
         """The evaluation above the threshold without the row: x = m, J = 0, x_dot = F = tau = 0."""
         x = np.array([m])
-        x.setflags(write=False)
+        x.setflags(False)
         z = self._zero
         return new_evaluation(self.name, x, self._zero_row, z, z, self._zero_tau, 0.0, 0.0, self._zero11, self._zero11, z)
 
@@ -178,11 +178,11 @@ def _cross_star() -> np.ndarray:
                     X[r, 6 * (3 + i) + j] += eps  # a_w x b_v
                     X[3 + r, 6 * i + j] += eps  # a_v x b_v
                     X[3 + r, 6 * (3 + i) + 3 + j] += eps  # a_w x b_w
-    X.setflags(write=False)
+    X.setflags(False)
     return X
 
 
 _CROSS_STAR = _cross_star()
 _ONES6 = np.ones(6)
-_ONES6.setflags(write=False)
+_ONES6.setflags(False)
 _SUCCESS = eigenpy.ComputationInfo.Success

@@ -123,7 +123,7 @@ class PlatformCollisionAvoidance(Task):
             J = -Ce.dot(state.joint_jacobian_world(joints[0]))
         else:
             J = -np.array([c.dot(state.joint_jacobian_world(j)) for c, j in zip(Ce, joints)])
-        x.setflags(write=False)
-        J.setflags(write=False)
+        x.setflags(False)
+        J.setflags(False)
         return distance_rows_evaluation(self.name, x, J, row_mobility(J, state.M_inv), state.y_dot, d0, self._c,
                                         2.0 * self.xi)  # row_mobility: 1/m (3.20)

@@ -153,7 +153,7 @@ class PlatformSingularityAvoidance:
         if L.shape != P.shape:
             raise ConfigError("platform.leg_directions", f"expected shape {P.shape}, got {L.shape}")
         for a in (P, L):  # constant (read-only properties): the per-cycle lists below cannot go stale
-            a.setflags(write=False)
+            a.setflags(False)
         self._P, self._L = P, L
         self._wheels = list(zip(P.tolist(), L.tolist()))  # ((x0, y0), (lx, ly)) per wheel
         self.d0 = check_positive(d0, "platform.d0")

@@ -206,7 +206,7 @@ class TorsoWorkspace(Task):
         n = robot.nv
         z = [np.zeros(0), np.zeros((0, n)), np.zeros(n), np.zeros((0, 0))]
         for a in z:
-            a.setflags(write=False)
+            a.setflags(False)
         self._empty = TaskEvaluation(name, z[0], z[1], z[0], z[0], z[2], 0.0, float("inf"), z[3], z[3], z[0])
         self.active_boundaries: tuple[str, ...] = ()
 
@@ -348,7 +348,7 @@ class TorsoWorkspace(Task):
         x_dot, F = np.array(xds), np.array(Fs)
         (K, D), act = diag_pair_readonly(ks, cs), ones_readonly(m)
         for arr in (x, J, x_dot, F, tau):
-            arr.setflags(write=False)
+            arr.setflags(False)
         return new_evaluation(self.name, x, J, x_dot, F, tau, V, min(xs), K, D, act)
 
 
