@@ -150,8 +150,8 @@ class HierarchyLevel:
         """A level from arrays the caller guarantees to be well-formed ((m, n), (n,), (m,) in [0, 1]),
         without copies or checks -- for a per-cycle path whose inputs come from validated code."""
         level = object.__new__(cls)
-        for key, value in (("J", J), ("tau", tau), ("K", None), ("activation", activation), ("name", name)):
-            object.__setattr__(level, key, value)
+        d = level.__dict__  # the fields, without the frozen dataclass' object.__setattr__ calls
+        d["J"], d["tau"], d["K"], d["activation"], d["name"] = J, tau, None, activation, name
         return level
 
     @classmethod
