@@ -94,7 +94,8 @@ def main() -> int:
     for lib in ("wbc_controller", "justin_sim", "task_planner"):
         importlib.import_module(lib)
     print(f"\nRMW: {os.environ.get('RMW_IMPLEMENTATION', 'default')}, "
-          f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}, python {sys.version.split()[0]}")
+          f"ROS_DOMAIN_ID={os.environ.get('ROS_DOMAIN_ID', '0')}, python {sys.version.split()[0]} "
+          f"({os.path.realpath(sys._base_executable)})")  # the interpreter setup.sh made .venv from
     result = dds_check()
     print(f"DDS check (wbc_msgs/StorageFunctions between two nodes): {result}")
     missing = any(prefix.startswith("MISSING") for _, prefix in rows)
