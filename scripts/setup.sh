@@ -61,7 +61,7 @@ done
 deps_stamp="$venv/.wbc-deps"
 deps_key="$(cat "$lock" "$root/requirements.in" | sha256sum | cut -c1-16)-system_ros=$system_ros"
 if [ -n "${WBC_FORCE_SETUP:-}" ]; then rm -rf "$venv" "$ws/build" "$ws/install"; fi
-if [ -x "$venv/bin/python" ]; then
+if [ -f "$venv/pyvenv.cfg" ]; then  # a virtualenv (its interpreter may be gone: then made_from is empty)
   made_from="$(base_python "$venv/bin/python")"
   if [ "$made_from" != "$(base_python "$python")" ]; then
     # a fresh virtualenv, and a clean build: the compiled interfaces follow the interpreter's headers
