@@ -22,8 +22,6 @@ import numpy as np
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "tests"))
 
-from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds  # noqa: E402
-
 
 def _stats(us: list[float]) -> str:
     a = np.array(us)
@@ -115,6 +113,7 @@ def closed_loop(seconds: float) -> dict[str, float]:
     """Sim (lockstep) + controller as two processes: steps per second, state-to-command latency,
     and the controller's cycle as the node measures it (its /diagnostics, last 1000 cycles)."""
     from diagnostic_msgs.msg import DiagnosticArray
+    from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds  # rclpy: only for this part
     from sensor_msgs.msg import JointState
 
     isolate_dds()
