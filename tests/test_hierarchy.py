@@ -314,3 +314,31 @@ def test_pinv_quadratic_form_equals_the_one_of_numpy_s_pinv(m, rank):
     for x in (J @ rng.normal(size=20), rng.normal(size=m)):
         ref = float(x @ np.linalg.pinv(A, rcond=1e-8) @ x)
         assert pinv_quadratic_form(A, x, rcond=1e-8) == pytest.approx(ref, rel=1e-7, abs=1e-9)
+
+
+@pytest.mark.parametrize("m, rank", [(6, 6), (12, 7), (20, 20), (20, 17), (37, 17), (40, 20)])
+def test_rows_kinetic_form_equals_the_pinv_of_the_mobility(m, rank):
+    """2 T = (J v)^T (J M^-1 J^T)^+ (J v) by an (n, n) pencil for m >= n equals numpy's pinv of the
+    (m, m) mobility with the same cut, for rank-deficient J too (Fig. 6.3's lowest level: 37 rows of
+    rank 17 on n = 20); and T stays below the whole kinetic energy 1/2 v^T M v, equal to it at full
+    column rank."""
+    from wbc_controller.hierarchy.pseudoinverse import rows_kinetic_form
+
+    rng = np.random.default_rng(100 + m + rank)
+    n = 20
+    J = rng.normal(size=(rank, n))
+    J = np.vstack([J, rng.normal(size=(m - rank, rank)) @ J])[rng.permutation(m)]  # dependent rows
+    B = rng.normal(size=(n, n))
+    M = B @ B.T + np.eye(n)
+    M_inv = np.linalg.inv(M)
+    for _ in range(3):
+        v = rng.normal(size=n)
+        ref = float((J @ v) @ np.linalg.pinv(J @ M_inv @ J.T, rcond=1e-8) @ (J @ v))
+        two_T = rows_kinetic_form(J, M, M_inv, v, rcond=1e-8)
+        assert two_T == pytest.approx(ref, rel=1e-8, abs=1e-10)
+        full = float(v @ M @ v)
+        assert two_T <= full * (1 + 1e-12)
+        if rank == n:
+            assert two_T == pytest.approx(full, rel=1e-9)
+        else:
+            assert two_T < 0.99 * full

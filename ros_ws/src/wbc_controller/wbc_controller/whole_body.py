@@ -38,7 +38,7 @@ import pinocchio as pin
 from .compliance import AdmittanceImpedanceController, AdmittanceParams, LevelInput, MultiLevelComplianceController
 from .environment import Obstacle, load_environment
 from .hierarchy import HierarchyLevel, TaskHierarchy
-from .hierarchy.pseudoinverse import pinv_quadratic_form
+from .hierarchy.pseudoinverse import rows_kinetic_form
 from .hierarchy.transition import TimedTransition
 from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
 from .model import ConfigError, RobotModel
@@ -498,8 +498,7 @@ class WholeBodyController:
         for lvl, V in zip(levels, potentials):
             T = 0.0 if storages else None
             if storages and lvl.dim:  # the level's task-space kinetic energy, Lambda_i = (J_i M^-1 J_i^T)^+
-                x_dot = lvl.J @ state.y_dot
-                T = 0.5 * pinv_quadratic_form(lvl.J @ state.M_inv @ lvl.J.T, x_dot, rcond=1e-8)
+                T = 0.5 * rows_kinetic_form(lvl.J, state.M, state.M_inv, state.y_dot, rcond=1e-8)
             out.append((T, V, None))
         return np.array(result.tau), None if result.ratios is None else np.array(result.ratios), out, evals
 

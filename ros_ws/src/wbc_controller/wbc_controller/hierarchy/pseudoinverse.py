@@ -44,3 +44,24 @@ def pinv_quadratic_form(A: np.ndarray, x: np.ndarray, rcond: float = 1e-8) -> fl
     c = es.eigenvectors().T.dot(x)  # x in the eigenbasis
     keep = np.abs(w) > rcond * np.abs(w).max()
     return float((c[keep] ** 2 / w[keep]).sum())
+
+
+def rows_kinetic_form(J: np.ndarray, M: np.ndarray, M_inv: np.ndarray, v: np.ndarray, rcond: float = 1e-8) -> float:
+    """(J v)^T (J M^-1 J^T)^+ (J v) = 2 T, twice the task-space kinetic energy of the rows J (m, n)
+    at the velocity v (n,), Lambda = (J M^-1 J^T)^+ (3.20); the cut of ``pinv_quadratic_form``.
+
+    For m < n that is ``pinv_quadratic_form`` of the (m, m) mobility. For m >= n (a level with
+    more rows than coordinates) one (n, n) problem replaces the (m, m) one: with M = L L^T and
+    G = J L^-T, J M^-1 J^T = G G^T, J v = G u (u = L^T v), and (G u)^T (G G^T)^+ (G u) = |V_k^T u|^2
+    with V_k the eigenvectors of G^T G kept by the cut (its nonzero eigenvalues are those of G G^T).
+    The pencil (J^T J, M) has those eigenvalues and the eigenvectors W = L^-T V (W^T M W = I), so
+    V^T u = W^T M v. ``M_inv`` is read only for m < n.
+    """
+    m, n = J.shape
+    if m < n:
+        return pinv_quadratic_form(J.dot(M_inv).dot(J.T), J.dot(v), rcond)
+    es = eigenpy.GeneralizedSelfAdjointEigenSolver(J.T.dot(J), M)
+    w = es.eigenvalues()
+    c = es.eigenvectors().T.dot(M.dot(v))
+    keep = np.abs(w) > rcond * np.abs(w).max()
+    return float((c[keep] ** 2).sum())
