@@ -7,19 +7,22 @@ that does not follow the load of this shared machine (its wall times swing 2-5x 
 Each case runs this script twice as a child under callgrind, with the same set-up and warm-up and
 then 0 and N measured cycles; (total of the second - total of the first) / N is the count per
 cycle, split by the shared object that executed the instructions (their self cost). With
-PYTHONHASHSEED=0 and OPENBLAS_NUM_THREADS=1 (both set here) repeated runs give the same counts.
+PYTHONHASHSEED=0 and OPENBLAS_NUM_THREADS=1 (both set here, also where the replayed states are
+recorded) and the cyclic garbage collector emptied before the measured cycles, repeated runs of
+the same code give the same counts; between commits, differences below ~0.5 % are memory layout.
 Cases:
   ch3_neutral, ch3_close  the Chapter 3 set of bench_tasks.py (RobotState + every task + the
                           platform singularity avoidance), neutral pose / hands close together;
   fig63                   WholeBodyController.compute(report=False), the Fig. 6.3 hierarchy on the
                           states of a simulated step response (as 9 of 10 cycles in the node);
   fig63_report            the same with report=True (storages and task reports, every 10th cycle).
-Takes ~1 min per case on 2 cores. Needs valgrind (on every machine of this project's kind).
+Takes ~1.5 min per case on 2 cores. Needs valgrind (on every machine of this project's kind).
 """
 
 from __future__ import annotations
 
 import argparse
+import gc
 import os
 import re
 import shutil
@@ -34,6 +37,8 @@ ROOT = Path(__file__).resolve().parents[1]
 HERE = Path(__file__).resolve().parent
 CASES = ("ch3_neutral", "ch3_close", "fig63", "fig63_report")
 WARMUP = 50
+# the same hash order and OpenBLAS on one thread: the same floating-point sums, states and counts
+_ENV = dict(os.environ, PYTHONHASHSEED="0", OPENBLAS_NUM_THREADS="1")
 # shared objects grouped by what they are (the first matching pattern on the file name wins)
 GROUPS = (
     ("python", r"^python3|^libpython"),
@@ -110,6 +115,7 @@ def child(case: str, cycles: int, measured: int, states_file: str) -> None:
     cycle = _ch3_cycle(case == "ch3_close", total) if ch3 else _fig63_cycle(states_file, case == "fig63_report")
     for k in range(WARMUP):
         cycle(k)
+    gc.collect()  # the cyclic collector starts the measured cycles empty in every run and commit
     for k in range(WARMUP, WARMUP + measured):
         cycle(k)
 
@@ -191,11 +197,10 @@ def count(case: str, cycles: int, measured: int, states_file: str, tmp: Path) ->
     """One child run under callgrind: its self cost per group and its total (largest process)."""
     out = tmp / f"cg.{case}.{measured}"
     out.mkdir()
-    env = dict(os.environ, PYTHONHASHSEED="0", OPENBLAS_NUM_THREADS="1")
     cmd = ["valgrind", "--tool=callgrind", "--trace-children=yes", f"--callgrind-out-file={out}/cg.%p",
            sys.executable, __file__, "--child", case, "--cycles", str(cycles), "--measured", str(measured),
            "--states", states_file]
-    res = subprocess.run(cmd, cwd=ROOT, env=env, capture_output=True, text=True, timeout=1800)
+    res = subprocess.run(cmd, cwd=ROOT, env=_ENV, capture_output=True, text=True, timeout=1800)
     if res.returncode != 0:
         raise SystemExit(f"callgrind run of {case} failed (rc {res.returncode}):\n{res.stderr[-2000:]}")
     best: tuple[dict[str, int], int] = ({}, -1)
@@ -222,14 +227,20 @@ def main() -> int:
     ap.add_argument("--child", choices=CASES, help=argparse.SUPPRESS)
     ap.add_argument("--measured", type=int, default=0, help=argparse.SUPPRESS)
     ap.add_argument("--states", default="", help=argparse.SUPPRESS)
+    ap.add_argument("--record", default="", help=argparse.SUPPRESS)
     args = ap.parse_args()
     if args.child:
         child(args.child, args.cycles, args.measured, args.states)
         return 0
+    if args.record:
+        sys.path.insert(0, str(HERE))
+        record_states(args.record, args.cycles)
+        return 0
     cases = [c for c in args.cases.split(",") if c]
-    unknown = sorted(set(cases) - set(CASES))
-    if unknown or not cases or args.cycles < 1:
-        ap.error(f"--cases takes a comma-separated list of {', '.join(CASES)} (got {args.cases!r}); --cycles >= 1")
+    if not cases or set(cases) - set(CASES):
+        ap.error(f"--cases takes a comma-separated list of {', '.join(CASES)}, got {args.cases!r}")
+    if args.cycles < 1:
+        ap.error(f"--cycles must be >= 1, got {args.cycles}")
     if shutil.which("valgrind") is None:
         print("bench_instructions: valgrind is not on PATH (Debian package valgrind)", file=sys.stderr)
         return 2
@@ -238,8 +249,9 @@ def main() -> int:
     rows = []
     with tempfile.TemporaryDirectory(prefix="wbc_instr_") as tmp:
         states = os.path.join(tmp, "states.npz")
-        if any(c.startswith("fig63") for c in cases):
-            record_states(states, args.cycles)
+        if any(c.startswith("fig63") for c in cases):  # recorded in the environment of the counts
+            subprocess.run([sys.executable, __file__, "--record", states, "--cycles", str(args.cycles)],
+                           cwd=ROOT, env=_ENV, check=True, timeout=600)
         for case in cases:
             print(f"counting {case} ...", file=sys.stderr, flush=True)
             base, t0 = count(case, args.cycles, 0, states, Path(tmp))
