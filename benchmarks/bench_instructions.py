@@ -53,32 +53,20 @@ GROUPS = (
 )
 
 
-def _trajectory_states(cycles: int, close: bool):
-    """bench_tasks.py's slow 1 kHz motion about its pose, precomputed for every cycle."""
+def _ch3_cycle(close: bool, cycles: int):
+    """bench_tasks.py's cycle on its slow motion about its pose (states computed beforehand)."""
     import numpy as np
-    from bench_tasks import configuration
+    from bench_tasks import build, configuration, motion_phase, set_targets, slow_motion
     from wbc_controller.model import RobotModel
+    from wbc_controller.tasks import PlatformSingularityAvoidance
 
     robot = RobotModel.from_yaml(ROOT / "config" / "robots" / "justin.yaml")
     y = configuration(robot, close)
-    phase = np.random.default_rng(0).uniform(0, 2 * np.pi, robot.nv)
-    w = 2 * np.pi * 0.5
-    return robot, [(y + 0.05 * np.sin(w * c * 1e-3 + phase), 0.05 * w * np.cos(w * c * 1e-3 + phase))
-                   for c in range(cycles)]
-
-
-def _ch3_cycle(close: bool, cycles: int):
-    import numpy as np
-    import pinocchio as pin
-    from bench_tasks import build
-    from wbc_controller.tasks import CartesianImpedance, PlatformSingularityAvoidance
-
-    robot, states = _trajectory_states(cycles, close)
-    tasks = list(build(robot).values())
-    st = robot.state(states[0][0])
-    for t in tasks:
-        if isinstance(t, CartesianImpedance):
-            t.set_target(pin.SE3(st.frame_pose(t.frame_id)) * pin.SE3(pin.exp3(np.array([0.1, 0, 0])), np.array([0.02, 0.01, 0.0])))
+    phase = motion_phase(robot)
+    states = [slow_motion(y, phase, c) for c in range(cycles)]
+    tasks = build(robot)
+    set_targets(tasks, robot, y)
+    tasks = list(tasks.values())
     sap = PlatformSingularityAvoidance.from_robot(robot, d0=0.2, f_max=2.0)
 
     def cycle(k: int) -> None:

@@ -68,13 +68,27 @@ def configuration(robot: RobotModel, close: bool) -> np.ndarray:
     return y
 
 
-def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.ndarray], dict[str, int]]:
-    rng = np.random.default_rng(0)
-    tasks = build(robot)
+def set_targets(tasks: dict, robot: RobotModel, y: np.ndarray) -> None:
+    """The Cartesian tasks' targets: 0.1 rad about x and (2, 1, 0) cm off their poses at y."""
     st = robot.state(y)
     for t in tasks.values():
         if isinstance(t, CartesianImpedance):
             t.set_target(pin.SE3(st.frame_pose(t.frame_id)) * pin.SE3(pin.exp3(np.array([0.1, 0, 0])), np.array([0.02, 0.01, 0.0])))
+
+
+def motion_phase(robot: RobotModel) -> np.ndarray:
+    return np.random.default_rng(0).uniform(0, 2 * np.pi, robot.nv)
+
+
+def slow_motion(y: np.ndarray, phase: np.ndarray, c: int) -> tuple[np.ndarray, np.ndarray]:
+    """(y, y_dot) of cycle c: 0.05 rad amplitude at 0.5 Hz about y, as sampled at 1 kHz."""
+    w = 2 * np.pi * 0.5
+    return y + 0.05 * np.sin(w * c * 1e-3 + phase), 0.05 * w * np.cos(w * c * 1e-3 + phase)
+
+
+def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.ndarray], dict[str, int]]:
+    tasks = build(robot)
+    set_targets(tasks, robot, y)
     sap = PlatformSingularityAvoidance.from_robot(robot, d0=0.2, f_max=2.0)
     inf = math.inf
     ff = CartesianImpedance(  # the right task on a moving target with the tracking feed-forward (Sec. 2.2.1)
@@ -85,12 +99,9 @@ def run(robot: RobotModel, y: np.ndarray, cycles: int) -> tuple[dict[str, np.nda
     times: dict[str, list[float]] = {k: [] for k in ["state", *tasks, "platform_singularity", "whole_set", extra]}
     dims: dict[str, int] = {}
     pairs: list[tuple[int, int]] = []  # per cycle: pairs inside d0, pairs the narrow phase evaluated
-    phase = rng.uniform(0, 2 * np.pi, robot.nv)
+    phase = motion_phase(robot)
     for c in range(cycles + 50):
-        # slow motion about y (0.05 rad amplitude at 0.5 Hz, as sampled at 1 kHz)
-        w = 2 * np.pi * 0.5
-        yc = y + 0.05 * np.sin(w * c * 1e-3 + phase)
-        yd = 0.05 * w * np.cos(w * c * 1e-3 + phase)
+        yc, yd = slow_motion(y, phase, c)
         t0 = time.perf_counter()
         st = robot.state(yc, yd)
         t1 = time.perf_counter()
