@@ -135,11 +135,6 @@ class DiagonalStiffnessDamping:
         return (G * (2.0 * self.xi / np.sqrt(mu))).dot(G.T)
 
 
-def scalar_damping(mass: np.ndarray | float, stiffness: np.ndarray | float, xi: float) -> np.ndarray:
-    """Elementwise 1-DOF case of (3.23): d = 2 xi sqrt(m k) [Ns/m] (vectorized over pairs/joints)."""
-    return 2.0 * xi * np.sqrt(np.clip(np.asarray(mass) * np.asarray(stiffness), 0.0, None))
-
-
 def pair_damping(m_i: np.ndarray, m_j: np.ndarray, k: np.ndarray, xi: float) -> np.ndarray:
     """Closed form of (3.23) for a contact point pair (3.21)-(3.22), vectorized over pairs.
 

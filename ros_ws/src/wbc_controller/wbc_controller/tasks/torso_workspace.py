@@ -202,7 +202,6 @@ class TorsoWorkspace(Task):
         self.tau2_limits = None if tau2_limits is None else _interval(tau2_limits, f"{name}.tau2_limits")
         self.tau3_limits = None if tau3_limits is None else _interval(tau3_limits, f"{name}.tau3_limits")
         self.set_load(load_force, load_angle)
-        self._idx = np.array([self.i2, self.i3])
         n = robot.nv
         z = [np.zeros(0), np.zeros((0, n)), np.zeros(n), np.zeros((0, 0))]
         for a in z:
