@@ -111,7 +111,13 @@ def _replay(ctl, states, gap: float) -> list[float]:
 
 def closed_loop(seconds: float) -> dict[str, float]:
     """Sim (lockstep) + controller as two processes: steps per second, state-to-command latency,
-    and the controller's cycle as the node measures it (its /diagnostics, last 1000 cycles)."""
+    and the controller's cycle as the node measures it (its /diagnostics, last 1000 cycles).
+
+    The rate is measured first with nothing else subscribed to the loop's topics: from the sim
+    time the simulator reports in its /diagnostics (4 Hz) against the wall time of their arrival.
+    An observer of /joint_states and /joint_effort_command (needed for the latency) costs the loop
+    ~10-15 % of its steps: every message it receives is one more UDP send for the node that
+    publishes it. The second window measures the latency with the observer, and its rate too."""
     from diagnostic_msgs.msg import DiagnosticArray
     from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds  # rclpy: only for this part
     from sensor_msgs.msg import JointState
@@ -121,6 +127,7 @@ def closed_loop(seconds: float) -> dict[str, float]:
     state_t: dict[float, float] = {}
     latency: list[float] = []
     diag: dict[str, str] = {}
+    sim_times: list[tuple[float, float]] = []  # (wall [s] of arrival, sim_time [s]) of the sim's diagnostics
 
     def on_state(msg):
         state_t.setdefault(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, time.monotonic())
@@ -134,10 +141,22 @@ def closed_loop(seconds: float) -> dict[str, float]:
         for st in msg.status:
             if st.name == "wbc_controller":
                 diag.update({kv.key: kv.value for kv in st.values})
+            elif st.name == "justin_sim":
+                sim_time = next((float(kv.value) for kv in st.values if kv.key == "sim_time"), None)
+                if sim_time is not None:
+                    sim_times.append((time.monotonic(), sim_time))
 
-    graph.node.create_subscription(JointState, "/joint_states", on_state, 100)
+    def steps_per_second(window: float) -> float:
+        """Simulated steps (1 ms) per wall second over ``window`` [s], from the sim's diagnostics."""
+        k0 = len(sim_times)
+        graph.spin_until(lambda: len(sim_times) > k0, 5.0, "the simulator's diagnostics")
+        (w0, s0), k1 = sim_times[-1], len(sim_times)
+        graph.spin_for(window)
+        graph.spin_until(lambda: len(sim_times) > k1, 5.0, "the simulator's diagnostics")
+        w1, s1 = sim_times[-1]
+        return (s1 - s0) / (w1 - w0) * 1e3
+
     graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
-    graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
     with tempfile.TemporaryDirectory() as tmp:
         ctl = NodeProcess(entry_script("wbc_controller", "controller_node"),
                           ["--ros-args", "--params-file", str(ROOT / "config" / "controller.yaml")],
@@ -147,19 +166,23 @@ def closed_loop(seconds: float) -> dict[str, float]:
         try:
             graph.wait_for_node("/wbc_controller", 40.0, ctl)
             graph.wait_for_node("/justin_sim", 40.0, sim)
-            graph.spin_until(lambda: len(latency) > 100, 60.0, "the loop to run")
-            n0, t0 = len(state_t), time.monotonic()
-            graph.spin_for(seconds)
-            rate = (len(state_t) - n0) / (time.monotonic() - t0)
+            graph.spin_until(lambda: len(sim_times) > 1 and sim_times[-1][1] > 0.2, 60.0, "the loop to run")
+            rate = steps_per_second(seconds)
+            graph.node.create_subscription(JointState, "/joint_states", on_state, 100)
+            graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
+            graph.spin_until(lambda: len(latency) > 100, 60.0, "the observer to receive the loop")
+            n_lat = len(latency)
+            rate_observed = steps_per_second(seconds)
             diag.clear()
             graph.spin_until(lambda: "cycle_time_p99_ms" in diag, 5.0, "the controller's diagnostics")
         finally:
             sim.stop()
             ctl.stop()
     graph.close()
-    lat = np.array(latency[100:])
-    return {"rate": rate, "p50": float(np.percentile(lat, 50)), "p99": float(np.percentile(lat, 99)),
-            "cycle_p50": 1e3 * float(diag["cycle_time_median_ms"]), "cycle_p99": 1e3 * float(diag["cycle_time_p99_ms"])}
+    lat = np.array(latency[n_lat:])
+    return {"rate": rate, "rate_observed": rate_observed, "p50": float(np.percentile(lat, 50)),
+            "p99": float(np.percentile(lat, 99)), "cycle_p50": 1e3 * float(diag["cycle_time_median_ms"]),
+            "cycle_p99": 1e3 * float(diag["cycle_time_p99_ms"])}
 
 
 def main() -> None:
@@ -178,6 +201,8 @@ def main() -> None:
             print(f"{title + ': ' + name:<75} {_stats(us)}")
     loop = closed_loop(args.seconds)
     print(f"{'closed loop, sim + controller nodes in lockstep: steps/s':<75} {loop['rate']:>10.0f}")
+    print(f"{'the same, observed (state and commands subscribed, for the latency): steps/s':<75} "
+          f"{loop['rate_observed']:>10.0f}")
     print(f"{'state-to-command latency [ms] (median, p99)':<75} {loop['p50']:>10.2f} {loop['p99']:>10.2f}")
     print(f"{'Fig. 6.3 cycle in the node, lockstep, last 1000 cycles [us] (median, p99)':<75} "
           f"{loop['cycle_p50']:>10.0f} {loop['cycle_p99']:>10.0f}")
