@@ -119,6 +119,7 @@ def closed_loop(seconds: float) -> dict[str, float]:
     ~10-15 % of its steps: every message it receives is one more UDP send for the node that
     publishes it. The second window measures the latency with the observer, and its rate too."""
     from diagnostic_msgs.msg import DiagnosticArray
+    from justin_sim import SimConfig
     from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds  # rclpy: only for this part
     from sensor_msgs.msg import JointState
 
@@ -146,15 +147,17 @@ def closed_loop(seconds: float) -> dict[str, float]:
                 if sim_time is not None:
                     sim_times.append((time.monotonic(), sim_time))
 
+    dt = SimConfig().timestep  # the simulator node's default step [s]
+
     def steps_per_second(window: float) -> float:
-        """Simulated steps (1 ms) per wall second over ``window`` [s], from the sim's diagnostics."""
+        """Simulated steps per wall second over ``window`` [s], from the sim's diagnostics."""
         k0 = len(sim_times)
         graph.spin_until(lambda: len(sim_times) > k0, 5.0, "the simulator's diagnostics")
         (w0, s0), k1 = sim_times[-1], len(sim_times)
         graph.spin_for(window)
         graph.spin_until(lambda: len(sim_times) > k1, 5.0, "the simulator's diagnostics")
         w1, s1 = sim_times[-1]
-        return (s1 - s0) / (w1 - w0) * 1e3
+        return (s1 - s0) / dt / (w1 - w0)
 
     graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
     with tempfile.TemporaryDirectory() as tmp:
