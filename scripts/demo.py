@@ -51,12 +51,21 @@ def run_task(task: str, graph: TestGraph) -> tuple[bool, str]:
     client = ActionClient(graph.node, ExecuteTask, "/execute_task")
     graph.spin_until(client.server_is_ready, 30.0, "the planner's /execute_task")
     state = {"phase": "", "progress": 0.0}
+    # on a terminal one line, rewritten; into a file or a pipe a line per phase and per 10 % of it
+    tty = sys.stdout.isatty()
 
     def on_feedback(msg) -> None:
         fb = msg.feedback
+        step = int(fb.progress * 10.0)
+        if not tty and fb.phase == state["phase"] and step == int(state["progress"] * 10.0):
+            return
         state["phase"], state["progress"] = fb.phase, fb.progress
         levels = " ".join(f"{lv.name}={lv.storage:.3g}J" for lv in fb.storage_functions.levels[:3])
-        print(f"\r  {fb.phase:<10} {fb.progress * 100:5.1f} %  storages: {levels:<70}", end="", flush=True)
+        line = f"  {fb.phase:<10} {fb.progress * 100:5.1f} %  storages: {levels}"
+        if tty:
+            print(f"\r{line:<110}", end="", flush=True)
+        else:
+            print(line, flush=True)
 
     send = client.send_goal_async(ExecuteTask.Goal(task_name=task), feedback_callback=on_feedback)
     graph.spin_until(send.done, 30.0, "the goal to be accepted")
@@ -71,7 +80,8 @@ def run_task(task: str, graph: TestGraph) -> tuple[bool, str]:
         cancel = handle.cancel_goal_async()
         graph.spin_until(cancel.done, 10.0, "the cancel answer")
         graph.spin_until(result.done, 30.0, "the canceled result")
-    print()
+    if tty:
+        print()
     r = result.result().result
     return bool(r.success), f"{r.reason} (task time {r.duration:.1f} s)"
 
