@@ -65,28 +65,30 @@
          the tools. Its body origin is its grasp frame (mug_grasp, on the side of the cup facing the hand, 1.5 cm
          below the rim: at mid-height the hand's wrist volume came down on the table before it got there); the cup
          sits in the frame "cup" (origin = cup centre, z up), turned so that the cup stands upright when the left
-         hand grasps it in the home pose. mug_tcp = rim centre, x axis down into the cup (the surface to clean). -->
+         hand grasps it in the home pose. mug_tcp = rim centre, x axis down into the cup (the surface to clean).
+         The walls stand on the bottom plate, so only the plate touches the table: with their lower edges on
+         the table too, the standing mug made 68 of the scene's 93 contacts and cost a third of mj_step. -->
     <body name="mug" pos="0.3175963 -0.9625804 0.8155" quat="0.7573868 -0.2177236 0.5805374 -0.2047875" childclass="object">
       <freejoint name="mug_free"/>
       <site name="mug_grasp" size="0.01"/>
       <frame name="cup" pos="0.05657740 0.04063730 0.12015248" quat="0.7573868 0.2177236 -0.5805374 0.2047875">
         <geom name="mug_bottom" type="cylinder" size="0.053 0.005" pos="0 0 -0.05" mass="0.07" material="ceramic"/>
-        <geom name="mug_wall_0" type="box" size="0.004 0.0105 0.055" pos="0.04900 0.00000 0" euler="0 0 0.000000" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_1" type="box" size="0.004 0.0105 0.055" pos="0.04527 0.01875 0" euler="0 0 0.392699" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_2" type="box" size="0.004 0.0105 0.055" pos="0.03465 0.03465 0" euler="0 0 0.785398" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_3" type="box" size="0.004 0.0105 0.055" pos="0.01875 0.04527 0" euler="0 0 1.178097" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_4" type="box" size="0.004 0.0105 0.055" pos="0.00000 0.04900 0" euler="0 0 1.570796" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_5" type="box" size="0.004 0.0105 0.055" pos="-0.01875 0.04527 0" euler="0 0 1.963495" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_6" type="box" size="0.004 0.0105 0.055" pos="-0.03465 0.03465 0" euler="0 0 2.356194" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_7" type="box" size="0.004 0.0105 0.055" pos="-0.04527 0.01875 0" euler="0 0 2.748894" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_8" type="box" size="0.004 0.0105 0.055" pos="-0.04900 0.00000 0" euler="0 0 3.141593" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_9" type="box" size="0.004 0.0105 0.055" pos="-0.04527 -0.01875 0" euler="0 0 3.534292" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_10" type="box" size="0.004 0.0105 0.055" pos="-0.03465 -0.03465 0" euler="0 0 3.926991" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_11" type="box" size="0.004 0.0105 0.055" pos="-0.01875 -0.04527 0" euler="0 0 4.319690" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_12" type="box" size="0.004 0.0105 0.055" pos="-0.00000 -0.04900 0" euler="0 0 4.712389" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_13" type="box" size="0.004 0.0105 0.055" pos="0.01875 -0.04527 0" euler="0 0 5.105088" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_14" type="box" size="0.004 0.0105 0.055" pos="0.03465 -0.03465 0" euler="0 0 5.497787" mass="0.014" material="ceramic"/>
-        <geom name="mug_wall_15" type="box" size="0.004 0.0105 0.055" pos="0.04527 -0.01875 0" euler="0 0 5.890486" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_0" type="box" size="0.004 0.0105 0.05" pos="0.04900 0.00000 0.005" euler="0 0 0.000000" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_1" type="box" size="0.004 0.0105 0.05" pos="0.04527 0.01875 0.005" euler="0 0 0.392699" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_2" type="box" size="0.004 0.0105 0.05" pos="0.03465 0.03465 0.005" euler="0 0 0.785398" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_3" type="box" size="0.004 0.0105 0.05" pos="0.01875 0.04527 0.005" euler="0 0 1.178097" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_4" type="box" size="0.004 0.0105 0.05" pos="0.00000 0.04900 0.005" euler="0 0 1.570796" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_5" type="box" size="0.004 0.0105 0.05" pos="-0.01875 0.04527 0.005" euler="0 0 1.963495" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_6" type="box" size="0.004 0.0105 0.05" pos="-0.03465 0.03465 0.005" euler="0 0 2.356194" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_7" type="box" size="0.004 0.0105 0.05" pos="-0.04527 0.01875 0.005" euler="0 0 2.748894" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_8" type="box" size="0.004 0.0105 0.05" pos="-0.04900 0.00000 0.005" euler="0 0 3.141593" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_9" type="box" size="0.004 0.0105 0.05" pos="-0.04527 -0.01875 0.005" euler="0 0 3.534292" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_10" type="box" size="0.004 0.0105 0.05" pos="-0.03465 -0.03465 0.005" euler="0 0 3.926991" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_11" type="box" size="0.004 0.0105 0.05" pos="-0.01875 -0.04527 0.005" euler="0 0 4.319690" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_12" type="box" size="0.004 0.0105 0.05" pos="-0.00000 -0.04900 0.005" euler="0 0 4.712389" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_13" type="box" size="0.004 0.0105 0.05" pos="0.01875 -0.04527 0.005" euler="0 0 5.105088" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_14" type="box" size="0.004 0.0105 0.05" pos="0.03465 -0.03465 0.005" euler="0 0 5.497787" mass="0.014" material="ceramic"/>
+        <geom name="mug_wall_15" type="box" size="0.004 0.0105 0.05" pos="0.04527 -0.01875 0.005" euler="0 0 5.890486" mass="0.014" material="ceramic"/>
         <geom name="mug_handle" type="box" size="0.008 0.012 0.03" pos="0 0.063 0.005" mass="0.02" material="ceramic"/>
         <site name="mug_rim" pos="0 0 0.055" size="0.01"/>
         <site name="mug_tcp" pos="0 0 0.055" quat="0.7071068 0 0.7071068 0" size="0.01"/>
