@@ -29,10 +29,11 @@ sys.path.insert(0, str(ROOT / "tests"))
 from ros_graph import NodeProcess, TestGraph, entry_script, local_dds  # noqa: E402
 
 TOOLS = {"window": ["right:wiper"], "mug": ["right:sponge"], "broom": ["right:broom", "left:broom"]}  # held from the start
-# the contact force the analysis checks: Table 7.1's window limit, +10 N along the wiper's x (the frame
-# /tool_wrenches/right reports in), and the issue's 10 %. The mug's and the broom's limits are on axes of
-# their task frames, which the reported tool frames are not: their peaks are printed without a verdict.
-FORCE_CHECKS = {"window": ("x", 11.0)}
+# the contact force the analysis checks, on an axis of the frame /tool_wrenches/right reports in (the held
+# tool's tool frame), with the issue's 10 %: Table 7.1's +10 N along the wiper's x, and the sponge's +-20 N
+# along its x, the axis it presses along (the sponge's task frame is the sim's sponge_tcp). The broom's limit
+# is on an axis of its task frame, which the reported tool frames are not: its peaks have no verdict.
+FORCE_CHECKS = {"window": ("x", 11.0), "mug": ("x", 22.0)}
 # the simulator's start, loaded after config/sim.yaml (the broom task starts in a sweeping pose, not at home)
 SIM_START = {"broom": ROOT / "config" / "sim_broom.yaml"}
 

@@ -146,24 +146,31 @@ def test_blocked_approach_is_a_local_minimum_answered_by_a_retry_then_abort(laun
 
 
 
-def test_mug_cleaning_completes_with_the_sponge_inside_the_cup(launch, graph):
-    """Table 7.1 mug (both arms, torso; +-20 N): the sponge goes 6 cm below the rim of the hollow mug on
-    the table and circles there around the cup's axis (r = 1.5 cm, 3 turns)."""
+def test_mug_cleaning_completes_with_the_sponge_pressed_on_the_bottom(launch, graph):
+    """Table 7.1 mug (both arms, torso; +-20 N): the sponge goes down the axis of the hollow mug on the table,
+    is pressed onto its bottom (reference 2 cm behind it at 400 N/m: 8 N) and circles there (r = 1.5 cm,
+    3 turns)."""
     sc = Scenario(launch, graph, tool="sponge")
-    rim = np.array([0.45, -0.95, 0.8305])  # the sim's mug_rim site, resting mug
+    rim = np.array([0.45, -0.95, 0.8305])  # the sim's mug_rim site, resting mug; the bottom 10 cm below
     result = sc.run(task_name="mug")
     print(f"mug: success={result.success} reason={result.reason!r} duration={result.duration:.1f} s")
     assert result.success, result.reason
     t0, t1 = sc.phase_window("execute")
     p = np.array([[m.pose.position.x, m.pose.position.y, m.pose.position.z] for m in sc.poses
                   if t0 + 0.5 < stamp_s(m.header.stamp) < t1])
+    # the contact wrench on the sponge in its tool frame, x down into the bottom: the push back is -x
+    press = np.array([-m.wrench.force.x for m in sc.wrenches if t0 + 0.5 < stamp_s(m.header.stamp) < t1])
     depth = rim[2] - p[:, 2]
     radial = np.linalg.norm(p[:, :2] - rim[:2], axis=1)
-    print(f"execute: sponge tip depth below the rim {depth.min() * 100:.1f}..{depth.max() * 100:.1f} cm, "
-          f"distance from the axis {radial.min() * 100:.1f}..{radial.max() * 100:.1f} cm over {len(p)} samples")
-    assert len(p) > 100
-    assert depth.min() > 0.05  # inside the cup the whole time (commanded 6 cm)
+    print(f"execute: sponge tip {depth.min() * 100:.1f}..{depth.max() * 100:.1f} cm below the rim, "
+          f"{radial.min() * 100:.1f}..{radial.max() * 100:.1f} cm from the axis over {len(p)} samples; pressing "
+          f"force min {press.min():.2f}, median {np.median(press):.2f}, max {press.max():.2f} N over {press.size}")
+    assert len(p) > 100 and press.size > 100
+    assert np.all(np.abs(depth - 0.10) < 0.01)  # on the bottom (measured 2026-12-24 in the demo: 6.7 N median)
     assert radial.max() < 0.025  # around the axis (commanded 1.5 cm; the inner wall is at 4.5 cm)
+    assert press.min() > 1.0  # in contact the whole time
+    assert 4.0 < np.median(press) < 10.0  # the spring's 8 N less what the circling's friction takes
+    assert press.max() < 22.0  # Table 7.1's 20 N limit plus 10 %
 
 
 def test_broom_sweeping_completes_with_the_head_on_the_floor(launch, graph):

@@ -143,7 +143,7 @@ def test_the_left_hands_broom_frame_is_the_head_where_sim_broom_yaml_grips_it(ro
 def test_surfaces_point_into_the_objects(robot):
     """Surface x = normal into the surface: +world x for the pane, -world z for the floor and the mug."""
     expected = {("window", "window_pane"): (1, 0, 0), ("broom", "floor_patch"): (0, 0, -1),
-                ("mug", "mug_opening"): (0, 0, -1)}
+                ("mug", "mug_bottom"): (0, 0, -1)}
     for (name, surface), normal in expected.items():
         T = load_task(TASKS / f"{name}.yaml", robot).surfaces[surface].T_world_surface
         np.testing.assert_allclose(T[:3, 0], normal, atol=1e-9)

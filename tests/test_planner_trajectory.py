@@ -106,12 +106,13 @@ def test_approach_turns_to_the_stroke_orientation(window):
     assert dq.min() > 0.99  # continuous sign, small steps
 
 
-def test_mug_circles_inside_the_mug(robot):
+def test_mug_circles_on_the_bottom_of_the_mug(robot):
     mug = load_task(TASKS / "mug.yaml", robot)
     ex = plan_phase(mug, "execute", {}).trajectories["sponge"]
     rim = np.array([0.45, -0.95, 0.8305])  # the sim's mug_rim site with the mug resting on the table
     r = np.linalg.norm(ex.tool_positions[:, :2] - rim[:2], axis=1)
-    np.testing.assert_allclose(ex.tool_positions[:, 2], rim[2] - 0.06, atol=1e-12)
+    # the bottom plate's top 10 cm below the rim, the reference 2 cm behind it
+    np.testing.assert_allclose(ex.tool_positions[:, 2], rim[2] - 0.10 - 0.02, atol=1e-12)
     assert r.max() == pytest.approx(0.015, abs=1e-9)
     assert r.min() > 0.015 * math.cos(math.pi / 48) - 1e-9  # chords of a 48-gon
     angle = np.unwrap(np.arctan2(ex.tool_positions[:, 1] - rim[1], ex.tool_positions[:, 0] - rim[0]))

@@ -276,3 +276,23 @@ def test_a_tool_pressed_with_10_N_sticks_under_a_small_tangential_push(sim, case
     assert np.all(np.abs(v) < 0.005)
     np.testing.assert_allclose(ft, -push, atol=0.1 * push)
     np.testing.assert_allclose(fn, 10.0, atol=0.3)
+
+
+SPONGE_ON_MUG_BOTTOM = dict(tool="sponge", surface="mug_bottom", quat=(0, 1, 0, 0),  # sponge x down
+                            tcp_start=(0.43, -0.95, 0.7305), normal=(0, 0, -1))  # 2 cm off the cup's axis
+
+
+def test_the_sponge_pressed_on_the_mug_bottom_slides_and_the_mug_stays(sim):
+    """The mug task's contact: the sponge pressed with 8 N onto the inside of the bottom of the mug standing
+    on the table, sliding 4 cm across it at 0.08 m/s (config/tasks/mug.yaml). The sponge-bottom pair (a wet
+    sponge, mu = 0.5) keeps the contact closed with Coulomb friction, and the table holds the free mug: its
+    friction there (0.8 x (8 N + its weight)) exceeds the sponge's 4 N."""
+    mug0 = sim.site_pose("mug_rim").position.copy()
+    fn, ft, v = _slide(sim, **SPONGE_ON_MUG_BOTTOM, direction=(1, 0, 0), speed=0.08, seconds=0.5, press=8.0)
+    moved = np.linalg.norm((sim.site_pose("mug_rim").position - mug0)[:2])  # (it settles 0.5 mm into the table)
+    print(f"sponge: normal force {fn.min():.2f}..{fn.max():.2f} N, friction {ft.min():.2f}..{ft.max():.2f} N, "
+          f"speed {v.mean():.3f} m/s; the mug moved {moved * 1e3:.3f} mm along the table")
+    assert np.all((fn > 7.2) & (fn < 8.8))  # within 10 % of the 8 N press at every step
+    assert abs(v.mean() - 0.08) < 0.008  # the velocity servo lags by 4 N / (1000 N s/m)
+    np.testing.assert_allclose(ft, -4.0, atol=0.4)  # kinetic friction mu F_n
+    assert moved < 5e-4  # a soft contact creeps: measured 0.19 mm (2026-12-24)

@@ -1,8 +1,9 @@
 # "Clean the mug!" -- Table 7.1 (left column), Sec. 7.1-7.3. Schema: ros_ws/src/task_planner/README.md.
-# The mug stands on the table (a hollow cup, inner radius 4.5 cm); the left hand's Cartesian task holds
-# its pose (the thesis' mug-holding hand) while the sponge circles inside the cup.
+# The mug stands on the table (a hollow cup, inner radius 4.5 cm, 10 cm deep); the left hand's Cartesian
+# task holds its pose (the thesis' mug-holding hand) while the sponge, pressed onto the cup's bottom,
+# circles on it.
 name: mug
-description: "Clean the mug! -- both arms, torso; sponge circles inside the mug, force limits +-20 N"
+description: "Clean the mug! -- both arms, torso; sponge pressed onto the mug's bottom, circling; force limits +-20 N"
 actuators: [left_arm, right_arm, torso]      # Table 7.1 "both arms, torso" (no base)
 tools:
   sponge:
@@ -11,9 +12,9 @@ tools:
     mass: 0.07                             # holder 0.05 kg + pad 0.02 kg (the sim's body)
     com: [0.0, 0.0, 0.06]                  # in the grasp frame [m]
 surfaces:
-  mug_opening:
-    position: [0.45, -0.95, 0.8305]          # sim site mug_rim (the mug resting on the table)
-    rpy: [0.0, 1.5707963267948966, 0.0]      # x = down into the mug
+  mug_bottom:
+    position: [0.45, -0.95, 0.7305]          # inside the cup on its bottom plate: 10 cm below the sim's mug_rim
+    rpy: [0.0, 1.5707963267948966, 0.0]      # x = down, into the bottom
     size: [0.07, 0.07]                       # inner diameter 9 cm minus a margin
 hierarchy:                                   # Table 7.1 order
   name: mug
@@ -49,10 +50,10 @@ hierarchy:                                   # Table 7.1 order
            parameters: {threshold: 0.02, gain: 20.0}}
 motion:
   sponge:
-    surface: mug_opening
-    tool_rpy: [0.0, 0.0, 0.0]                # sponge x (pressing) down into the mug
-    standoff: 0.06
-    depth: 0.06                              # circles 6 cm below the rim
+    surface: mug_bottom
+    tool_rpy: [0.0, 0.0, 0.0]                # sponge x (pressing) down into the bottom
+    standoff: 0.16                           # 6 cm above the rim: in and out along the cup's axis
+    depth: 0.02                              # reference 2 cm behind the bottom (Sec. 7.3): 400 N/m x 0.02 m = 8 N
     speed: 0.08
     approach_speed: 0.12
     contact_speed: 0.04

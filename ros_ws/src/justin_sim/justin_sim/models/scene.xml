@@ -146,9 +146,11 @@
          A soft friction reference (solreffriction, 0.5 s: b v_t < mu F_n / m while wiping; elliptic cones
          only) keeps such contacts closed, and Coulomb friction still holds: mu = 0.3 for the rubber lip on
          the wet pane (with the objects' dry 0.8 the blade stick-slipped in the vertical connectors, 4..13 N),
-         0.8 for the bristles on the floor. -->
+         0.8 for the bristles on the floor, 0.5 for the wet sponge on the mug's glazed bottom (a soft pad,
+         40 ms like the wiper's lip). -->
     <pair geom1="wiper_blade" geom2="window_pane" condim="3" friction="0.3 0.3 0.01 0.001 0.001" solref="0.04 1" solreffriction="0.5 1"/>
     <pair geom1="broom_head" geom2="floor" condim="3" friction="0.8 0.8 0.01 0.001 0.001" solref="0.08 1" solreffriction="0.5 1"/>
+    <pair geom1="sponge_pad" geom2="mug_bottom" condim="3" friction="0.5 0.5 0.01 0.001 0.001" solref="0.04 1" solreffriction="0.5 1"/>
     <exclude body1="left_hand" body2="sponge"/>
     <exclude body1="left_hand" body2="wiper"/>
     <exclude body1="left_hand" body2="broom"/>
