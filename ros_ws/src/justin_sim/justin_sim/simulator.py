@@ -68,6 +68,9 @@ def _readonly(a: np.ndarray) -> np.ndarray:
     return a
 
 
+_NO_WRENCH = (_readonly(np.zeros(3)), _readonly(np.zeros(3)), 0)  # (force, moment, contacts) of no contact
+
+
 @dataclass(frozen=True)
 class Pose:
     """A pose in the world frame: position [m] (3,) and unit quaternion (w, x, y, z) (4,)."""
@@ -229,12 +232,15 @@ class Simulator:
         self._leg_v = np.array([self._dadr[n] for n in LEG_JOINT_NAMES])
         self._steer_q = np.array([self._qadr[n] for n in STEER_JOINT_NAMES])
         self._steer_v = np.array([self._dadr[n] for n in STEER_JOINT_NAMES])
+        self._steer_v_list = self._steer_v.tolist()  # python ints: scalar indexing in the step
+        self._base_v_list = self._base_v.tolist()
         self._drive_v = np.array([self._dadr[n] for n in DRIVE_JOINT_NAMES])
         self._torso_v = tuple(self._dadr[n] for n in TORSO_JOINT_NAMES[1:])
         self._torque_v = np.array([self._dadr[n] for n in TORQUE_JOINT_NAMES])
         self._torque_act = np.array([self._id(A, n) for n in TORQUE_JOINT_NAMES])
         self._torque_slot = {n: i for i, n in enumerate(TORQUE_JOINT_NAMES)}
         self._base_act = np.array([self._id(A, f"{n}_vel") for n in BASE_JOINT_NAMES])
+        self._base_act_list = self._base_act.tolist()
         self._leg_act = np.array([self._id(A, f"{n}_pos") for n in LEG_JOINT_NAMES])
         self._steer_act = np.array([self._id(A, f"{n}_vel") for n in STEER_JOINT_NAMES])
         self._drive_act = np.array([self._id(A, f"{n}_vel") for n in DRIVE_JOINT_NAMES])
@@ -290,6 +296,7 @@ class Simulator:
         self._base_integral = [0.0, 0.0, 0.0]
         self._leg_cmd = d.qpos[self._leg_q].copy()
         self._leg_ref = self._leg_cmd.copy()
+        self._legs_settled = True  # _leg_ref == _leg_cmd: the step skips the legs' rate limiter
         self._head_cmd = d.ctrl[self._head_act].copy()
         self._last_torque_time = -math.inf
         self._last_twist_time = -math.inf
@@ -300,7 +307,7 @@ class Simulator:
         self._steer_cmd: SteeringCommand | None = None
         self._ext_wrench_bodies: set[int] = set()
         mujoco.mj_forward(m, d)
-        self._wrench_raw = {s: (np.zeros(3), np.zeros(3), 0) for s in HAND_SIDES}
+        self._wrench_raw = dict.fromkeys(HAND_SIDES, _NO_WRENCH)
 
     @property
     def time(self) -> float:
@@ -434,6 +441,7 @@ class Simulator:
         lo, hi = self.leg_range[:, 0], self.leg_range[:, 1]
         out = np.clip(cmd, lo, hi)
         self._leg_cmd = out
+        self._legs_settled = False
         return int(np.count_nonzero(out != cmd))
 
     def set_head(self, pan: float, tilt: float) -> int:
@@ -494,6 +502,7 @@ class Simulator:
         if any(n in LEG_JOINT_NAMES for n in names):
             self._leg_ref = self.data.qpos[self._leg_q].copy()
             self._leg_cmd = self._leg_ref.copy()
+            self._legs_settled = True
         if any(n in STEER_JOINT_NAMES for n in names):
             self.steering.reset(self.data.qpos[self._steer_q])
         mujoco.mj_forward(self.model, self.data)
@@ -626,7 +635,7 @@ class Simulator:
 
     def _step_once(self) -> None:
         m, d, cfg = self.model, self.data, self.config
-        dt = m.opt.timestep
+        dt = cfg.timestep  # = m.opt.timestep (set from it at construction)
         t = d.time
         # command timeouts (sim time)
         if (
@@ -659,18 +668,21 @@ class Simulator:
         # the actuator is kv * (ctrl - v); the integral removes the steady error F / kv
         lim, ki = cfg.base_integral_limit, cfg.base_ki * dt
         integ = self._base_integral
-        for i in range(3):
-            e = v_ref_world[i] - d.qvel[self._base_v[i]]
+        qvel, ctrl = d.qvel, d.ctrl
+        for i, (v_i, a_i) in enumerate(zip(self._base_v_list, self._base_act_list)):
+            e = v_ref_world[i] - qvel[v_i]
             integ[i] = min(max(integ[i] + ki * e, -lim), lim)
-            d.ctrl[self._base_act[i]] = v_ref_world[i] + integ[i]
-        # legs
-        step = np.clip(
-            self._leg_cmd - self._leg_ref,
-            -cfg.leg_speed_limit * dt,
-            cfg.leg_speed_limit * dt,
-        )
-        self._leg_ref = self._leg_ref + step
-        d.ctrl[self._leg_act] = self._leg_ref
+            ctrl[a_i] = v_ref_world[i] + integ[i]
+        # legs: the reference follows the command at most leg_speed_limit
+        if not self._legs_settled:
+            step = np.clip(
+                self._leg_cmd - self._leg_ref,
+                -cfg.leg_speed_limit * dt,
+                cfg.leg_speed_limit * dt,
+            )
+            self._leg_ref = self._leg_ref + step
+            self._legs_settled = not step.any()
+        ctrl[self._leg_act] = self._leg_ref
         # wheels: ICR steering (Fig. 3.7) under the rate limit, spin from the ground velocity
         cmd = self.steering.update(
             self._twist_ref,
@@ -687,27 +699,27 @@ class Simulator:
         mujoco.mj_step1(m, d)
         counts = self._counts
         counts["steps"] += 1
-        rate = float(np.max(np.abs(d.qvel[self._steer_v])))
+        qvel = d.qvel  # scalar peaks: np.max(np.abs(.)) costs ~10x more on 4 values
+        rate = max(abs(float(qvel[i])) for i in self._steer_v_list)
         counts["max_steering_rate"] = max(counts["max_steering_rate"], rate)
         counts["max_steering_rate_desired"] = max(
-            counts["max_steering_rate_desired"], float(np.max(np.abs(cmd.rate_desired)))
+            counts["max_steering_rate_desired"], max(map(abs, cmd.rate_desired.tolist()))
         )
 
     def _collect_contact_wrenches(self) -> None:
         """Sum the contact forces on each hand and its held tool (world frame, moments about the world origin)."""
         m, d = self.model, self.data
+        raw = self._wrench_raw
         for side in HAND_SIDES:
-            self._wrench_raw[side] = (np.zeros(3), np.zeros(3), 0)
+            raw[side] = _NO_WRENCH
         ncon = d.ncon
         if ncon == 0:
             return
-        owner = self._body_owner  # body id -> 0 (left), 1 (right), 2 (both), -1 (other)
-        sides = owner[m.geom_bodyid[d.contact.geom[:ncon]]]  # (ncon, 2)
-        hits = np.flatnonzero(
-            (sides[:, 0] != sides[:, 1]) & ((sides[:, 0] >= 0) | (sides[:, 1] >= 0))
-        )
+        g = d.contact.geom[:ncon]  # (ncon, 2) geom ids
+        hits = np.flatnonzero(self._geoms_owned[g[:, 0], g[:, 1]])
         if hits.size == 0:
             return
+        sides = self._geom_owner[g]  # (ncon, 2): 0 (left), 1 (right), 2 (both), -1 (other)
         f6 = np.zeros(6)
         acc = {s: [np.zeros(3), np.zeros(3), 0] for s in HAND_SIDES}
         for i in hits:
@@ -727,10 +739,10 @@ class Simulator:
                     a[1] += m_on
                     a[2] += 1
         for side, (force, torque, n) in acc.items():
-            self._wrench_raw[side] = (force, torque, n)
+            raw[side] = (force, torque, n)
 
     def _update_body_owner(self) -> None:
-        """Body id -> 0 (left hand or its tool), 1 (right), 2 (a tool both hands hold), -1 (other)."""
+        """Owner of each geom's body: 0 (left hand or its tool), 1 (right), 2 (a tool both hands hold), -1 (other)."""
         owner = np.full(self.model.nbody, -1, dtype=int)
         for k, side in enumerate(HAND_SIDES):
             owner[self._hand_body[side]] = k
@@ -738,7 +750,10 @@ class Simulator:
             if tool is not None:
                 b = self.tools[tool].body
                 owner[b] = _BOTH_HANDS if owner[b] >= 0 else k
-        self._body_owner = owner
+        g = owner[self.model.geom_bodyid]
+        self._geom_owner = g
+        # (ngeom, ngeom): a contact between these geoms acts on a hand or its tool from something else
+        self._geoms_owned = (g[:, None] != g[None, :]) & ((g[:, None] >= 0) | (g[None, :] >= 0))
 
     # ------------------------------------------------------------------ state
     def site_pose(self, name: str) -> Pose:
