@@ -687,19 +687,19 @@ class Simulator:
         cmd = self.steering.update(
             self._twist_ref,
             d.qpos[self._leg_q],
-            d.qvel[self._leg_v],
+            qvel[self._leg_v],
             d.qpos[self._steer_q],
             dt,
         )
         self._steer_cmd = cmd
-        d.ctrl[self._steer_act] = cmd.rate_command
-        d.ctrl[self._drive_act] = cmd.wheel_speed
+        ctrl[self._steer_act] = cmd.rate_command
+        ctrl[self._drive_act] = cmd.wheel_speed
         mujoco.mj_step2(m, d)
         self._collect_contact_wrenches()
         mujoco.mj_step1(m, d)
         counts = self._counts
         counts["steps"] += 1
-        qvel = d.qvel  # scalar peaks: np.max(np.abs(.)) costs ~10x more on 4 values
+        # scalar peaks (np.max(np.abs(.)) costs ~10x more on 4 values); qvel views d.qvel's buffer, now stepped
         rate = max(abs(float(qvel[i])) for i in self._steer_v_list)
         counts["max_steering_rate"] = max(counts["max_steering_rate"], rate)
         counts["max_steering_rate_desired"] = max(
