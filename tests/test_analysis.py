@@ -168,6 +168,32 @@ def test_the_contact_force_peak_of_one_axis_is_checked_against_the_limit(tmp_pat
     assert "contact force peak /tool_wrenches/right: 12.000 N along x (limit 12.5 N: ok)" in out.stdout
 
 
+def test_the_start_up_wait_is_reported_apart_from_the_latency():
+    """The simulator repeats its first state every 100 ms until a controller answers (lockstep):
+    that wait (here 1.5 s) is the start-up, not a cycle's latency.  A state repeated later, because
+    its answer was late, still counts from its first sending."""
+    from wbc_controller.analysis import format_summary, summarize
+    from wbc_controller.analysis.series import RunSeries
+
+    dt = 1e-3
+    state_stamps = [0.0] * 16 + [dt * k for k in range(1, 200)]
+    state_logs = [0.1 * j for j in range(16)] + [1.5 + 0.002 * k for k in range(1, 200)]
+    state_stamps += [dt * 199]  # step 199's answer is 150 ms late: the simulator sent it again
+    state_logs += [state_logs[-1] + 0.1]
+    command_stamps = [dt * k for k in range(200)]
+    command_logs = [1.5] + [1.5 + 0.002 * k + 0.0005 for k in range(1, 199)] + [1.5 + 0.002 * 199 + 0.15]
+    order = np.argsort(state_logs, kind="stable")
+    run = RunSeries(state_stamps_log=(np.array(state_stamps)[order], np.array(state_logs)[order]),
+                    command_stamps_log=(np.array(command_stamps), np.array(command_logs)))
+    s = summarize(run)
+    assert s.first_command_wait_ms == pytest.approx(1500.0)
+    assert s.latency_ms["p50"] == pytest.approx(0.5, abs=1e-6)
+    assert s.latency_ms["max"] == pytest.approx(150.0, abs=1e-6)  # from the first sending, not the repeat
+    text = format_summary(s)
+    assert "first command 1500.000 ms after its state (start-up, not in the latency)" in text
+    assert "max 150.000 ms" in text
+
+
 def test_analysis_reindexes_a_cut_off_bag_and_rejects_a_non_bag(tmp_path):
     bag = tmp_path / "cut"
     write_scenario(bag)

@@ -54,6 +54,7 @@ class RunSummary:
     steering_rate_peak: float | None = None  # [rad/s]
     loop_rate: float | None = None  # states per second of run time [Hz]
     latency_ms: dict[str, float] = field(default_factory=dict)  # p50, p99, max of command - state log time
+    first_command_wait_ms: float | None = None  # the first answered state's wait: start-up, not in latency_ms
     cycle_time_ms: dict[str, float] = field(default_factory=dict)
     diagnostics: dict[str, object] = field(default_factory=dict)
     counts: dict[str, int] = field(default_factory=dict)
@@ -169,16 +170,7 @@ def summarize(
         span = logs[-1] - logs[0]
         summary["loop_rate"] = float((len(logs) - 1) / span) if span > 0 else None
         if run.command_stamps_log is not None:
-            first_log = {}
-            for s, lg in zip(stamps, logs):
-                first_log.setdefault(round(s, 9), lg)
-            lat = [lg - first_log[round(s, 9)] for s, lg in zip(*run.command_stamps_log) if round(s, 9) in first_log]
-            if lat:
-                lat_ms = np.array(lat) * 1e3
-                summary["latency_ms"] = {
-                    "p50": float(np.percentile(lat_ms, 50)), "p99": float(np.percentile(lat_ms, 99)),
-                    "max": float(np.max(lat_ms)),
-                }
+            summary.update(_latency(stamps, logs, *run.command_stamps_log))
     if run.cycle_time is not None:
         c = run.cycle_time[1] * 1e3
         summary["cycle_time_ms"] = {"p50": float(np.percentile(c, 50)), "p99": float(np.percentile(c, 99))}
@@ -190,6 +182,27 @@ def summarize(
         "error_messages": sorted({f"{name}: {msg}" for name, msg in errors}),
     }
     return RunSummary(**summary)
+
+
+def _latency(state_stamps, state_logs, command_stamps, command_logs) -> dict:
+    """State-to-command latency: a command's log time minus the first log time of the state it answers
+    (its header stamp), so that a state the simulator repeats because no answer came counts from its
+    first sending.  The first answered state is the exception: the simulator repeats it while the
+    controller starts, so its wait is the start-up time, not a cycle's latency; it is reported apart
+    (``first_command_wait_ms``) and left out of the percentiles."""
+    first_log = {}
+    for s, lg in zip(state_stamps.tolist(), state_logs.tolist()):
+        first_log.setdefault(round(s, 9), lg)
+    lat = [lg - first_log[round(s, 9)] for s, lg in zip(command_stamps.tolist(), command_logs.tolist())
+           if round(s, 9) in first_log]
+    if not lat:
+        return {}
+    out = {"first_command_wait_ms": lat[0] * 1e3}
+    if len(lat) > 1:
+        lat_ms = np.array(lat[1:]) * 1e3
+        out["latency_ms"] = {"p50": float(np.percentile(lat_ms, 50)), "p99": float(np.percentile(lat_ms, 99)),
+                             "max": float(np.max(lat_ms))}
+    return out
 
 
 def format_summary(s: RunSummary) -> str:
@@ -225,6 +238,8 @@ def format_summary(s: RunSummary) -> str:
         lines.append(f"state rate {s.loop_rate:.1f} Hz (wall)")
     if s.latency_ms:
         lines.append("state-to-command latency: " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.latency_ms.items()))
+    if s.first_command_wait_ms is not None:
+        lines.append(f"first command {s.first_command_wait_ms:.3f} ms after its state (start-up, not in the latency)")
     if s.cycle_time_ms:
         # /hierarchy_state carries the cycles that publish (storages and reports included): the dearer ones
         lines.append("controller cycle (publishing cycles): " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.cycle_time_ms.items()))
