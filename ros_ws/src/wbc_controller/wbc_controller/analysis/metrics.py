@@ -218,7 +218,9 @@ def format_summary(s: RunSummary) -> str:
             else:
                 verdict = "yes" if st.monotonic else f"NO (+{st.max_increase:.2e} J)"
                 mono = f"{st.monotonic_after:>10.3f}: {verdict}"
-            lines.append(f"{st.level:<44} {st.initial:>12.4g} {st.final:>12.4g} {conv:>17} {mono}")
+            # S_m (5.21) holds the admittance's kinetic energy and every level's potential: the whole system
+            label = "mobile_base: S_m (5.21), whole system" if st.level == "mobile_base" else st.level
+            lines.append(f"{label:<44} {st.initial:>12.4g} {st.final:>12.4g} {conv:>17} {mono}")
     for name, e in s.task_errors.items():
         lines.append(f"task error {name}: mean {e['mean']:.4g}, rms {e['rms']:.4g}, max {e['max']:.4g}, "
                      f"final {e['final']:.4g}")
