@@ -146,6 +146,7 @@ def test_analysis_reports_the_scenario_numbers(tmp_path):
     assert s["diagnostics"]["error_messages"] == ["wbc_controller: stale state: holding"]
     assert "contact force peak /tool_wrenches/right: 12.000 N (limit 10 N: EXCEEDED)" in out.stdout and "NO (+" in out.stdout
     assert "mobile_base: S_m (5.21), whole system" in out.stdout  # not read as the base's energy alone
+    assert "so NO in such a run is no instability" in out.stdout  # level_3 rises: the verdict is explained
     for png in ("storage.png", "activations.png", "tcp_error_force.png", "base.png"):
         assert (bag / "plots" / png).stat().st_size > 10_000, png
 

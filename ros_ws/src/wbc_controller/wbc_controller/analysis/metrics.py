@@ -221,6 +221,9 @@ def format_summary(s: RunSummary) -> str:
             # S_m (5.21) holds the admittance's kinetic energy and every level's potential: the whole system
             label = "mobile_base: S_m (5.21), whole system" if st.level == "mobile_base" else st.level
             lines.append(f"{label:<44} {st.initial:>12.4g} {st.final:>12.4g} {conv:>17} {mono}")
+        if any(st.monotonic is False for st in s.storage):
+            lines.append("(non-increasing is what Sec. 5.2.4 guarantees for fixed references, no external force: a moving "
+                         "reference, a new goal, a switch or a held load adds energy, so NO in such a run is no instability)")
     for name, e in s.task_errors.items():
         lines.append(f"task error {name}: mean {e['mean']:.4g}, rms {e['rms']:.4g}, max {e['max']:.4g}, "
                      f"final {e['final']:.4g}")
