@@ -52,7 +52,9 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
     sim = Simulator(SimConfig(scene="empty"))
     parts: dict[str, list[float]] = {"robot state (M, g, M^-1, kinematics)": [], "tasks + hierarchy": [],
                                      "admittance + limits": [], "whole cycle": [],
-                                     "whole cycle with storages and reports (every 10th)": []}
+                                     "whole cycle with storages and reports (every 10th)": [],
+                                     "reporting cycle up to its command (as the node sends it)": [],
+                                     "reporting cycle, its report after the command": []}
     states = []
     for k in range(cycles + 50):
         if k == 50:
@@ -69,7 +71,10 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
             ctl._evaluate(ctl._active, state, 0.001, False)
         t2 = time.perf_counter()
         report = k % 10 == 0  # as the node: storages, task reports, TCP poses only when it publishes
-        out = ctl.compute(y, y_dot, s.time, 0.001, report=report)
+        out = ctl.command(y, y_dot, s.time, 0.001, report=report)
+        t_cmd = time.perf_counter()
+        if report:  # = compute(report=True), in the node's two steps: the report once the command is out
+            ctl.cycle_report()
         t3 = time.perf_counter()
         sim.set_joint_torques(out.torques)
         sim.set_base_twist(out.base_twist)
@@ -78,6 +83,8 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
             whole = (t3 - t2) * 1e6
             if report:
                 parts["whole cycle with storages and reports (every 10th)"].append(whole)
+                parts["reporting cycle up to its command (as the node sends it)"].append((t_cmd - t2) * 1e6)
+                parts["reporting cycle, its report after the command"].append((t3 - t_cmd) * 1e6)
                 continue
             parts["robot state (M, g, M^-1, kinematics)"].append((t1 - t0) * 1e6)
             if formulation == "projector_stack":

@@ -81,23 +81,23 @@ def test_an_exception_in_the_cycle_is_kept_for_main_not_left_in_the_executor(nod
     """rclpy 7.1.5's events executor crashes the process (SIGSEGV) on a task that raised."""
 
     def broken(*_args, **_kwargs):
-        raise RuntimeError("a bug in compute")
+        raise RuntimeError("a bug in the cycle")
 
-    monkeypatch.setattr(node.ctl, "compute", broken)
-    with pytest.raises(RuntimeError, match="a bug in compute"):
+    monkeypatch.setattr(node.ctl, "command", broken)
+    with pytest.raises(RuntimeError, match="a bug in the cycle"):
         _feed_state(node, 1_000_000)  # spins the executor: the process is still here
     assert node._cycle_task.done() and node._cycle_task.exception() is None
     assert node._counts["cycles"] == 0
 
 
 def test_a_slow_cycle_does_not_trip_the_watchdog_but_missing_state_does(node, monkeypatch):
-    compute = node.ctl.compute
+    command = node.ctl.command
 
     def slow(*args, **kwargs):
         time.sleep(SLOW_CYCLE)
-        return compute(*args, **kwargs)
+        return command(*args, **kwargs)
 
-    monkeypatch.setattr(node.ctl, "compute", slow)
+    monkeypatch.setattr(node.ctl, "command", slow)
     for timer in node.timers:  # the test calls the watchdog itself, at chosen times
         timer.cancel()
     _feed_state(node, 1_000_000)
@@ -130,3 +130,26 @@ def test_malformed_state_bytes_are_counted_with_the_reason_and_never_computed(no
         assert node._counts["malformed_states"] == n and reason in node._last_rejection, node._last_rejection
     _feed_state(node, 2_000_000)  # none was stored: the first good state is computed
     assert node._counts["cycles"] == 1 and node._counts["holds"] == 0
+
+
+def test_a_reporting_cycle_publishes_its_command_before_it_computes_its_report(node, monkeypatch):
+    """Every ``publish_decimation``-th cycle publishes storages and task reports; their cost comes
+    after that cycle's command is out (``command`` then ``cycle_report``), the others compute none."""
+    events = []
+    publish, cycle_report = node.pub_cmd.publish, node.ctl.cycle_report
+
+    def published(msg):
+        events.append("command")
+        publish(msg)
+
+    def reported():
+        events.append("report")
+        return cycle_report()
+
+    monkeypatch.setattr(node.pub_cmd, "publish", published)
+    monkeypatch.setattr(node.ctl, "cycle_report", reported)
+    for k in range(1, 2 * node.decimation + 1):
+        _feed_state(node, k * 1_000_000)
+    assert node._counts["cycles"] == 2 * node.decimation and node.decimation == 10  # config/controller.yaml
+    expected = (["command"] * (node.decimation - 1) + ["command", "report"]) * 2
+    assert events == expected

@@ -489,6 +489,47 @@ def test_cycles_without_reports_command_the_same_torques():
     assert max(abs(v) for v in full.torques.values()) > 1.0  # the step: real torques compared
 
 
+def test_a_reporting_cycle_in_two_steps_equals_one_compute():
+    """command() then, after the send, cycle_report(): the same torques, storages (with their
+    rates), task reports and tool poses as compute(report=True); the report of a cycle is given
+    once, and not once a newer state reused the robot's Data."""
+    from wbc_controller.model import StateError
+
+    config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml")
+    one, two = (WholeBodyController(config, load_hierarchy(DEFAULT)) for _ in range(2))
+    y0 = one.robot.y_from_positions({"torso_2": 0.3, "torso_3": 0.6, "left_arm_2": 0.4, "right_arm_2": -0.4,
+                                     "left_arm_4": 1.0, "right_arm_4": -1.0})
+    phase = np.random.default_rng(3).uniform(0.0, 2.0 * np.pi, y0.size)
+    for k in range(30):
+        if k == 3:
+            for ctl in (one, two):
+                task = ctl.cartesian_tasks()["right_tcp"]
+                task.set_target(pin.SE3(task.target.rotation, task.target.translation + np.array([0.05, 0.0, 0.02])))
+        t = 0.001 * k
+        y, y_dot = y0 + 0.02 * np.sin(3.0 * t + phase), 0.06 * np.cos(3.0 * t + phase)
+        report = k % 5 == 4
+        full = one.compute(y, y_dot, t, 0.001, report=report)
+        cmd = two.command(y, y_dot, t, 0.001, report=report)
+        assert cmd.torques == full.torques and cmd.base_twist == full.base_twist
+        assert cmd.levels == () and cmd.mobile_base is None  # the command alone carries no report
+        if not report:
+            continue
+        rep = two.cycle_report()
+        assert rep.torques == full.torques and rep.tasks == full.tasks
+        assert rep.levels == full.levels and rep.mobile_base == full.mobile_base
+        assert all(math.isfinite(lv.kinetic) for lv in rep.levels) and any(lv.kinetic > 0.0 for lv in rep.levels)
+        assert rep.tool_poses.keys() == full.tool_poses.keys()
+        for name, pose in rep.tool_poses.items():
+            assert pose.isApprox(full.tool_poses[name], 1e-12)
+            np.testing.assert_array_equal(rep.tool_wrenches[name], full.tool_wrenches[name])
+    with pytest.raises(RuntimeError, match="no reporting cycle to finish"):
+        two.cycle_report()  # given once
+    two.command(y, y_dot, 0.03, 0.001, report=True)
+    two.robot.state(y, y_dot)  # a newer state in the robot's scratch Data
+    with pytest.raises(StateError, match="stale RobotState"):
+        two.cycle_report()
+
+
 def test_generalized_from_arrays_equals_the_named_form_for_any_name_order():
     """The node's path (arrays in the message's name order, an index map kept per names tuple) gives
     the y, y_dot of generalized(): shuffled names, unknown ones (skipped), missing ones (0), a

@@ -283,7 +283,7 @@ class ControllerNode(Node):
         start = time.perf_counter()
         try:
             publish = (self._cycles + 1) % self.decimation == 0
-            out = self.ctl.compute(y, y_dot, t, self.dt, report=publish)
+            out = self.ctl.command(y, y_dot, t, self.dt, report=publish)  # the report after the send
         except NonFiniteOutput as err:
             self._counts["non_finite"] += 1
             self._last_rejection = str(err)
@@ -295,8 +295,8 @@ class ControllerNode(Node):
         self._counts["saturated_torques"] += out.saturated
         self._send(stamp, out.torques, out.base_twist)
         self._cycles += 1
-        if self._cycles % self.decimation == 0:
-            self._publish_state(stamp, out)
+        if publish:  # storages, task reports, tool poses: computed once the command is out
+            self._publish_state(stamp, self.ctl.cycle_report())
         if self.marker_decimation and self._cycles % self.marker_decimation == 0:
             self.pub_markers.publish(self._markers(self.ctl.last_state, self.marker_distance, stamp))
         self._cycle_end = time.monotonic()

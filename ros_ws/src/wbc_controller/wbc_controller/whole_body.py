@@ -294,6 +294,7 @@ class WholeBodyController:
         self._trajectories: dict[str, CartesianTrajectory] = {}
         self._last_storage: dict[str, tuple[float, float]] = {}  # name -> (t, S) of the last report
         self._last_cmd = (0.0, 0.0, 0.0)
+        self._pending = None  # what cycle_report() needs of the last command(..., report=True)
         self._payloads: tuple = ()  # the payloads in the robot model now
         self.platform = self._platform_shaper() if config.platform_singularity else None
         self.platform_motion: PlatformMotion | None = None  # the last cycle's (ICR, field, legs)
@@ -471,8 +472,9 @@ class WholeBodyController:
     def _evaluate(self, active: _Active, state, dt: float, storages: bool = True):
         """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals).
 
-        ``storages`` is a list of (kinetic, potential, rate or None) per level; with
-        ``storages=False`` the kinetic parts of the projector stack are skipped (None).
+        ``storages`` is a list of (kinetic, potential, rate or None) per level.  The projector stack
+        leaves its kinetic energies to the report: in their place it gives the level (its rows J_i),
+        or None with ``storages=False`` (see ``_level_storages``).
         """
         multi_level = self.config.formulation == "multi_level"
         if storages or multi_level:  # the storages read every row's J (and multi_level differentiates J)
@@ -494,12 +496,8 @@ class WholeBodyController:
         M, M_inv = state.M.copy(), state.M_inv.copy()  # (L only where the hierarchy needs it: from M)
         M[:N_BASE, :N_BASE], M_inv[:N_BASE, :N_BASE] = self._base_block
         result = active.hierarchy.evaluate(levels, M, M_factor=(None, M_inv), ratios=storages)
-        out = []
-        for lvl, V in zip(levels, potentials):
-            T = 0.0 if storages else None
-            if storages and lvl.dim:  # the level's task-space kinetic energy, Lambda_i = (J_i M^-1 J_i^T)^+
-                T = 0.5 * rows_kinetic_form(lvl.J, state.M, state.M_inv, state.y_dot, rcond=1e-8)
-            out.append((T, V, None))
+        # the levels' kinetic energies are left to the report (``_level_storages``): after the command
+        out = [(levels[i] if storages else None, V, None) for i, V in enumerate(potentials)]
         return np.array(result.tau), None if result.ratios is None else np.array(result.ratios), out, evals
 
     def _combine_multi_level(self, active: _Active, state, evals, dt: float):
@@ -536,8 +534,20 @@ class WholeBodyController:
         ``report=False`` skips what only a publisher needs -- per-level storages, task reports, TCP
         poses and wrenches (empty then), the mobile-base storage (None then) and the rows of inactive
         manipulability tasks: a node that publishes them at a decimated rate computes them only in
-        the cycles it publishes.
+        the cycles it publishes.  ``command`` then ``cycle_report`` is the same cycle in two steps.
         """
+        out = self.command(y, y_dot, t, dt, report)
+        return self.cycle_report() if report else out
+
+    def command(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float, report: bool = True) -> ControlOutput:
+        """The cycle up to its command: the output of ``compute(..., report=False)`` (torques, base
+        twist, progress, saturation, legs). With ``report`` the cycle also computes what its report
+        needs from the command's own work (every task's rows, the projected-torque ratios) and keeps
+        it: ``cycle_report()``, called after the command is sent and before the next cycle, adds the
+        rest (the levels' kinetic energies, storages, task reports, tool poses), so that the
+        reporting cycles do not delay their command by it.
+        """
+        self._pending = None
         blending = self._blend is not None and self._previous is not None
         progress = self._blend.value(t) if blending else 1.0
         self._apply_payloads(progress)
@@ -583,14 +593,40 @@ class WholeBodyController:
         if not math.isfinite(sum(tau_l) + sum(twist)):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
         torques = dict(zip(self.motor_joints, tau_l))
-        if not report:  # = ControlOutput(torques, twist, (), (), None, {}, {}, progress, saturated), cheaper
-            out = _new(ControlOutput)
-            out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=None, tool_poses={},
-                                tool_wrenches={}, transition_progress=progress, saturated=saturated, leg_lengths=legs)
-            return out
-        mobile = self._storage_report("mobile_base", out.kinetic, out.potential, t, rate=out.storage_rate)
-        out = self._report(state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t)
+        if report:
+            mobile = (out.kinetic, out.potential, out.storage_rate)
+            self._pending = (self._active, state, ratios, level_storages, evals, torques, twist, mobile, progress,
+                             saturated, t, legs)
+        out = _new(ControlOutput)  # = ControlOutput(torques, twist, (), (), None, {}, {}, progress, saturated), cheaper
+        out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=None, tool_poses={},
+                            tool_wrenches={}, transition_progress=progress, saturated=saturated, leg_lengths=legs)
+        return out
+
+    def cycle_report(self) -> ControlOutput:
+        """The full output of the last ``command(..., report=True)``: its command plus the per-level
+        storages, the mobile-base storage, task reports, tool poses and wrenches. Once per such
+        cycle, before the next one (it reads that cycle's robot state)."""
+        pending, self._pending = self._pending, None
+        if pending is None:
+            raise RuntimeError("cycle_report: no reporting cycle to finish (call command(..., report=True) first)")
+        active, state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t, legs = pending
+        state._check_fresh()
+        storages = self._level_storages(state, level_storages)
+        mobile = self._storage_report("mobile_base", *mobile[:2], t, rate=mobile[2])
+        out = self._report(active, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t)
         out.leg_lengths.update(legs)
+        return out
+
+    @staticmethod
+    def _level_storages(state, level_storages):
+        """(kinetic, potential, rate) per level. The projector stack's kinetic energy of a level with
+        rows J_i: T_i = 1/2 x_dot_i^T Lambda_i x_dot_i, Lambda_i = (J_i M^-1 J_i^T)^+ its own task-space
+        inertia; the multi-level controller gives its own (5.64)."""
+        out = []
+        for T, V, rate in level_storages:
+            if isinstance(T, HierarchyLevel):
+                T = 0.5 * rows_kinetic_form(T.J, state.M, state.M_inv, state.y_dot, rcond=1e-8) if T.dim else 0.0
+            out.append((T, V, rate))
         return out
 
     def _apply_payloads(self, s: float) -> None:
@@ -651,9 +687,9 @@ class WholeBodyController:
         self._last_cmd = (l0 + d0, l1 + d1, l2 + d2)
         return self._last_cmd
 
-    def _report(self, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t):
+    def _report(self, active, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t):
         tasks, tool_poses, tool_wrenches = [], {}, {}
-        for i, (specs_objs, level_evals) in enumerate(zip(self._active.levels, evals)):
+        for i, (specs_objs, level_evals) in enumerate(zip(active.levels, evals)):
             for (spec, obj), e in zip(specs_objs, level_evals):
                 act = 1.0 if e.activation is None else (float(np.max(e.activation)) if e.activation.size else 0.0)
                 tasks.append(TaskReport(spec.name, spec.type, i, act, float(e.error_norm), float(e.potential),
@@ -661,7 +697,7 @@ class WholeBodyController:
                 if isinstance(obj, CartesianImpedance):
                     tool_poses[spec.name] = obj.pose(state)
                     tool_wrenches[spec.name] = np.array(e.F)
-        reports = [self._storage_report(self._active.spec.levels[i].name, T, V, t, rate)
+        reports = [self._storage_report(active.spec.levels[i].name, T, V, t, rate)
                    for i, (T, V, rate) in enumerate(storages)]
         return ControlOutput(torques, twist, tuple(tasks), tuple(reports), mobile, tool_poses, tool_wrenches,
                              progress, saturated)
