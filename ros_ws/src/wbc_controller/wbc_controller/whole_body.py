@@ -605,12 +605,12 @@ class WholeBodyController:
     def cycle_report(self) -> ControlOutput:
         """The full output of the last ``command(..., report=True)``: its command plus the per-level
         storages, the mobile-base storage, task reports, tool poses and wrenches. Once per such
-        cycle, before the next one (it reads that cycle's robot state)."""
+        cycle, before the next one: the tool poses read that cycle's robot state (StateError once a
+        newer state reused the robot's Data)."""
         pending, self._pending = self._pending, None
         if pending is None:
             raise RuntimeError("cycle_report: no reporting cycle to finish (call command(..., report=True) first)")
         active, state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t, legs = pending
-        state._check_fresh()
         storages = self._level_storages(state, level_storages)
         mobile = self._storage_report("mobile_base", *mobile[:2], t, rate=mobile[2])
         out = self._report(active, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t)
