@@ -2,7 +2,8 @@
 """Benchmark of the whole-body controller: one cycle by component (library, no ROS; also the same
 states replayed back to back and with a sleep between cycles), and the closed loop of the simulator
 and controller nodes as two processes in lockstep (rate, latency, and the cycle time the node itself
-reports in /diagnostics, with config/controller.yaml).
+reports in /diagnostics, with config/controller.yaml); then the simulator in real time at 0.25x:
+the latency of the lean and of the reporting cycles (every 10th, storages and task reports).
 
     source scripts/env.sh && python benchmarks/bench_controller.py [--cycles 500] [--seconds 5]
 
@@ -195,6 +196,59 @@ def closed_loop(seconds: float) -> dict[str, float]:
             "cycle_p99": 1e3 * float(diag["cycle_time_p99_ms"])}
 
 
+def real_time_latency(seconds: float, real_time_factor: float = 0.25) -> dict[str, tuple[float, float]]:
+    """Sim in real time (paced at ``real_time_factor``: a state every 1 ms / factor of wall time, so
+    that the controller answers every one) + controller: the state-to-command latency of the lean
+    cycles and of the reporting ones (their stamps come back on /hierarchy_state), (median, p99) [ms].
+    Unlike lockstep, the simulator does not wait: what a reporting cycle costs before its command is
+    what its command is late by."""
+    from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds
+    from sensor_msgs.msg import JointState
+    from wbc_msgs.msg import HierarchyState
+
+    isolate_dds()
+    graph = TestGraph("bench_controller_rt")
+    state_t: dict[float, float] = {}
+    latency: list[tuple[float, float]] = []  # (stamp, ms)
+    reporting: set[float] = set()
+
+    def stamp(msg) -> float:
+        return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+    def on_cmd(msg):
+        t = stamp(msg)
+        if t in state_t:
+            latency.append((t, (time.monotonic() - state_t[t]) * 1e3))
+
+    with tempfile.TemporaryDirectory() as tmp:
+        ctl = NodeProcess(entry_script("wbc_controller", "controller_node"),
+                          ["--ros-args", "--params-file", str(ROOT / "config" / "controller.yaml")],
+                          log_path=Path(tmp) / "ctl.log")
+        sim = NodeProcess(entry_script("justin_sim", "sim_node"),
+                          ["--ros-args", "-p", "mode:=realtime", "-p", "scene:=empty",
+                           "-p", f"real_time_factor:={real_time_factor}"], log_path=Path(tmp) / "sim.log")
+        try:
+            graph.wait_for_node("/wbc_controller", 40.0, ctl)
+            graph.wait_for_node("/justin_sim", 40.0, sim)
+            graph.node.create_subscription(JointState, "/joint_states",
+                                           lambda m: state_t.setdefault(stamp(m), time.monotonic()), 100)
+            graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
+            graph.node.create_subscription(HierarchyState, "/hierarchy_state", lambda m: reporting.add(stamp(m)), 100)
+            graph.spin_until(lambda: len(latency) > 200, 60.0, "the observer to receive the loop")
+            n0 = len(latency)
+            graph.spin_for(seconds)
+        finally:
+            sim.stop()
+            ctl.stop()
+    graph.close()
+    measured = latency[n0:]
+    out = {}
+    for name, sel in (("lean", [ms for t, ms in measured if t not in reporting]),
+                      ("reporting", [ms for t, ms in measured if t in reporting])):
+        out[name] = (float(np.percentile(sel, 50)), float(np.percentile(sel, 99)))
+    return out
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__)
     parser.add_argument("--cycles", type=int, default=500)
@@ -216,6 +270,10 @@ def main() -> None:
     print(f"{'state-to-command latency [ms] (median, p99)':<75} {loop['p50']:>10.2f} {loop['p99']:>10.2f}")
     print(f"{'Fig. 6.3 cycle in the node, lockstep, last 1000 cycles [us] (median, p99)':<75} "
           f"{loop['cycle_p50']:>10.0f} {loop['cycle_p99']:>10.0f}")
+    rt = real_time_latency(args.seconds)
+    for name, (p50, p99) in rt.items():
+        label = f"real-time sim at 0.25x, latency of the {name} cycles [ms] (median, p99)"
+        print(f"{label:<75} {p50:>10.2f} {p99:>10.2f}")
 
 
 if __name__ == "__main__":
