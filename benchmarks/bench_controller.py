@@ -69,7 +69,7 @@ def library_cycle(hierarchy: str, formulation: str, cycles: int) -> list[tuple[s
         t1 = time.perf_counter()
         # (C is computed on first read, by the admittance: it counts in "admittance + limits")
         if formulation == "projector_stack":  # stateless: safe to evaluate twice (multi_level keeps J history)
-            ctl._evaluate(ctl._active, state, 0.001, False)
+            ctl._evaluate(ctl._active, state, 0.001)
         t2 = time.perf_counter()
         report = k % 10 == 0  # as the node: storages, task reports, TCP poses only when it publishes
         out = ctl.command(y, y_dot, s.time, 0.001, report=report)

@@ -459,13 +459,19 @@ def test_keyvalue_parameters_are_read_as_numbers_in_every_float_notation():
 def test_cycles_without_reports_command_the_same_torques():
     """report=False evaluates only what the torques need (no storages, not even the base's; the
     manipulability tasks skip their row where inactive): the commands equal those of reporting
-    cycles, one arm's manipulability task active (threshold above its m_kin), the other's not."""
+    cycles, one arm's manipulability task active (threshold above its m_kin), the other's not; and
+    the reports equal those of every task's full evaluation."""
     import yaml
 
     raw = yaml.safe_load(DEFAULT.read_text())
     for task in raw["levels"][-1]["tasks"]:
         if task["name"] == "left_arm_singularity":
             task["parameters"]["threshold"] = 0.5  # m_kin ~0.07 at this pose: active
+    # the two singularity tasks on a level of their own (two rows, one inactive): unlike the lowest
+    # level, whose other rows span every coordinate, its kinetic energy depends on the inactive row
+    last = raw["levels"][-1]["tasks"]
+    raw["levels"].insert(-1, {"name": "singularities", "tasks": [t for t in last if t["type"] == "manipulability"]})
+    raw["levels"][-1]["tasks"] = [t for t in last if t["type"] != "manipulability"]
     spec = spec_from_mapping(raw)
     config = ControllerConfig(robot_yaml=ROOT / "config" / "robots" / "justin.yaml")
     ctls = [WholeBodyController(config, spec) for _ in range(2)]
@@ -487,6 +493,41 @@ def test_cycles_without_reports_command_the_same_torques():
     acts = {r.name: r.activation for r in full.tasks}
     assert acts["left_arm_singularity"] == 1.0 and acts["right_arm_singularity"] == 0.0
     assert max(abs(v) for v in full.torques.values()) > 1.0  # the step: real torques compared
+    _assert_report_is_that_of_the_full_rows(ctls[0], full)
+
+
+def _assert_report_is_that_of_the_full_rows(ctl, out):
+    """The report of a cycle whose command evaluated only what the torques need equals the one of
+    every task's full evaluation: the kinetic energy T_i = 1/2 (J_i v)^T (J_i M^-1 J_i^T)^+ (J_i v)
+    of each level's full rows (the inactive manipulability row is the real gradient, not zero), and
+    the projected-torque ratios of the hierarchy evaluated on the full rows."""
+    from wbc_controller.hierarchy import HierarchyLevel
+    from wbc_controller.whole_body import N_BASE, STANDING_BASE
+
+    state, active = ctl.last_state, ctl._active
+    evals = [[obj.evaluate(state) for _, obj in tasks] for tasks in active.levels]
+    inactive_rows = [e.J for level in evals for e in level if e.name == "right_arm_singularity"]
+    assert np.linalg.norm(inactive_rows[0]) > 1e-3  # a real row, which the command did not compute
+    levels = []
+    for i, (level, rep) in enumerate(zip(evals, out.levels)):
+        J = np.concatenate([e.J for e in level])
+        v = J @ state.y_dot
+        T = 0.5 * v @ np.linalg.pinv(J @ state.M_inv @ J.T, rcond=1e-8, hermitian=True) @ v
+        assert rep.kinetic == pytest.approx(T, rel=1e-6, abs=1e-12), rep.name
+        tau = sum(e.tau for e in level)
+        if i == len(evals) - 1:
+            tau = tau.copy()
+            tau[N_BASE:] -= ctl.config.joint_damping * state.y_dot[N_BASE:]
+            levels.append(HierarchyLevel(np.zeros((0, J.shape[1])), tau))
+        else:
+            a = np.concatenate([np.ones(e.dim) if e.activation is None else e.activation for e in level])
+            levels.append(HierarchyLevel(J, tau, activation=a))
+    M, M_inv = state.M.copy(), state.M_inv.copy()
+    m = STANDING_BASE * np.array(ctl.config.admittance_mass)
+    M[:N_BASE, :N_BASE], M_inv[:N_BASE, :N_BASE] = np.diag(m), np.diag(1.0 / m)
+    ratios = active.hierarchy.evaluate(levels, M, M_factor=(None, M_inv), ratios=True).ratios
+    for r in out.tasks:
+        assert r.projected_torque_ratio == pytest.approx(ratios[r.level], rel=1e-9, abs=1e-12), r.name
 
 
 def test_a_reporting_cycle_in_two_steps_equals_one_compute():

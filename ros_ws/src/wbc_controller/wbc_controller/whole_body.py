@@ -37,7 +37,7 @@ import pinocchio as pin
 
 from .compliance import AdmittanceImpedanceController, AdmittanceParams, LevelInput, MultiLevelComplianceController
 from .environment import Obstacle, load_environment
-from .hierarchy import HierarchyLevel, TaskHierarchy
+from .hierarchy import HierarchyLevel, TaskHierarchy, projected_torque_ratios
 from .hierarchy.pseudoinverse import rows_kinetic_form
 from .hierarchy.transition import TimedTransition
 from .hierarchy_spec import HierarchySpecData, HierarchySpecError, TaskSpecData
@@ -227,8 +227,9 @@ class _Active:
     cartesian: dict[str, CartesianImpedance] = field(default_factory=dict)  # the Cartesian tasks by name
     n_tasks: int = field(default=0, init=False)  # number of distinct task names
     payloads: tuple = field(default=(), init=False)  # (frame, mass, com) of the held tools (payload_* parameters)
-    # per level, the tasks' evaluate for a cycle that needs only torques: the manipulability tasks skip
-    # their gradient row where they are inactive (no force, activation 0: no level uses that row)
+    # per level, the tasks' evaluate for the torques (every cycle's command): the manipulability tasks skip
+    # their gradient row where they are inactive (no force, activation 0: no level uses that row); a
+    # report evaluates those in full after the command (cycle_report)
     torque_evaluators: list = field(default_factory=list, init=False)
 
     def __post_init__(self) -> None:
@@ -437,22 +438,20 @@ class WholeBodyController:
         y_dot[i] = np.array((c * vx - s * vy, s * vx + c * vy, wz))[k]
 
     @staticmethod
-    def _level(evals, name: str, last: bool = False, no_rows: np.ndarray | None = None) -> HierarchyLevel:
+    def _level(evals, name: str, no_rows: np.ndarray | None = None) -> HierarchyLevel:
         """One hierarchy level from its tasks' evaluations (stacked rows, summed torques); the task
         library hands out validated read-only arrays, so no second validation (non-finite results
-        are caught at the end of the cycle).  The last level is never projected: no activation, and
-        with ``no_rows`` ((0, n)) not even its rows -- they claim no null space, so a cycle that
-        needs only the torques does not stack them."""
+        are caught at the end of the cycle).  The last level is never projected and claims no null
+        space: it is given ``no_rows`` ((0, n)) in place of its rows, which the hierarchy does not
+        need (the report stacks them for the level's kinetic energy, ``_level_storages``)."""
         if len(evals) == 1:
             tau = evals[0].tau
         else:
             tau = evals[0].tau + evals[1].tau
             for e in evals[2:]:
                 tau += e.tau
-        if last and no_rows is not None:
+        if no_rows is not None:
             return HierarchyLevel.trusted(no_rows, tau, None, name)
-        if last:
-            return HierarchyLevel.trusted(evals[0].J if len(evals) == 1 else np.concatenate([e.J for e in evals]), tau, None, name)
         Js, acts, faded = [], [], False
         for e in evals:
             m = e.J.shape[0]
@@ -469,24 +468,23 @@ class WholeBodyController:
             a = acts[0] if len(acts) == 1 else np.concatenate([ones(J.shape[0]) if x is None else x for J, x in zip(Js, acts)])
         return HierarchyLevel.trusted(Js[0] if len(Js) == 1 else np.concatenate(Js), tau, a, name)
 
-    def _evaluate(self, active: _Active, state, dt: float, storages: bool = True):
-        """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals).
+    def _evaluate(self, active: _Active, state, dt: float):
+        """Evaluate every task and combine the levels; returns (tau_h, ratios, storages, evals,
+        levels, tau_projected).
 
-        ``storages`` is a list of (kinetic, potential, rate or None) per level.  The projector stack
-        leaves its kinetic energies to the report: in their place it gives the level (its rows J_i),
-        or None with ``storages=False`` (see ``_level_storages``).
+        The projector stack evaluates only what the torques need (``_Active.torque_evaluators``),
+        also in a reporting cycle: ratios is None, storages are (None, V, None) per level, and the
+        report derives the rest after the command (``cycle_report``) from the levels and their
+        projected torques.  The multi-level formulation needs every row (it differentiates J) and
+        gives its storages (kinetic, potential, rate) and ratios here (levels, tau_projected: None).
         """
-        multi_level = self.config.formulation == "multi_level"
-        if storages or multi_level:  # the storages read every row's J (and multi_level differentiates J)
+        if self.config.formulation == "multi_level":
             evals = [[obj.evaluate(state) for _, obj in tasks] for tasks in active.levels]
-        else:
-            evals = [[evaluate(state) for evaluate in tasks] for tasks in active.torque_evaluators]
-        potentials = [sum(e.potential for e in level) for level in evals]
-        if multi_level:
-            return (*self._combine_multi_level(active, state, evals, dt), evals)
+            return (*self._combine_multi_level(active, state, evals, dt), evals, None, None)
+        evals = [[evaluate(state) for evaluate in tasks] for tasks in active.torque_evaluators]
         last = len(evals) - 1
-        no_rows = None if storages else self._no_rows  # the storages read the lowest level's rows
-        levels = [self._level(level, active.spec.levels[i].name, i == last, no_rows) for i, level in enumerate(evals)]
+        names = active.spec.levels
+        levels = [self._level(level, names[i].name, self._no_rows if i == last else None) for i, level in enumerate(evals)]
         if self.config.joint_damping > 0.0:  # Fig. 6.3: the joint damping on the lowest level
             lowest = levels[last]
             tau = lowest.tau.copy()
@@ -495,10 +493,9 @@ class WholeBodyController:
         # the projectors see the base standing (STANDING_BASE); the tasks' damping sees M_bar
         M, M_inv = state.M.copy(), state.M_inv.copy()  # (L only where the hierarchy needs it: from M)
         M[:N_BASE, :N_BASE], M_inv[:N_BASE, :N_BASE] = self._base_block
-        result = active.hierarchy.evaluate(levels, M, M_factor=(None, M_inv), ratios=storages)
-        # the levels' kinetic energies are left to the report (``_level_storages``): after the command
-        out = [(levels[i] if storages else None, V, None) for i, V in enumerate(potentials)]
-        return np.array(result.tau), None if result.ratios is None else np.array(result.ratios), out, evals
+        result = active.hierarchy.evaluate(levels, M, M_factor=(None, M_inv), ratios=False)
+        storages = [(None, sum(e.potential for e in level), None) for level in evals]
+        return np.array(result.tau), None, storages, evals, levels, result.tau_projected
 
     def _combine_multi_level(self, active: _Active, state, evals, dt: float):
         """(5.58)-(5.60) with the storages (5.64)/(5.65); J_dot by a backward difference over the cycle."""
@@ -534,18 +531,20 @@ class WholeBodyController:
         ``report=False`` skips what only a publisher needs -- per-level storages, task reports, TCP
         poses and wrenches (empty then), the mobile-base storage (None then) and the rows of inactive
         manipulability tasks: a node that publishes them at a decimated rate computes them only in
-        the cycles it publishes.  ``command`` then ``cycle_report`` is the same cycle in two steps.
+        the cycles it publishes.  ``command`` then ``cycle_report`` is the same cycle in two steps,
+        with the command sent in between (what the node does).
         """
         out = self.command(y, y_dot, t, dt, report)
         return self.cycle_report() if report else out
 
     def command(self, y: np.ndarray, y_dot: np.ndarray, t: float, dt: float, report: bool = True) -> ControlOutput:
         """The cycle up to its command: the output of ``compute(..., report=False)`` (torques, base
-        twist, progress, saturation, legs). With ``report`` the cycle also computes what its report
-        needs from the command's own work (every task's rows, the projected-torque ratios) and keeps
-        it: ``cycle_report()``, called after the command is sent and before the next cycle, adds the
-        rest (the levels' kinetic energies, storages, task reports, tool poses), so that the
-        reporting cycles do not delay their command by it.
+        twist, progress, saturation, legs), by the same work. With ``report`` it keeps that work
+        (the tasks' evaluations, the levels and their projected torques) for ``cycle_report()``,
+        called after the command is sent and before the next cycle, which adds the storages, the
+        projected-torque ratios, task reports and tool poses: a reporting cycle's command costs
+        what any other cycle's does (with ``formulation: multi_level`` it also carries that
+        controller's storages (5.64) and ratios, which come out of its torque computation).
         """
         self._pending = None
         blending = self._blend is not None and self._previous is not None
@@ -561,12 +560,12 @@ class WholeBodyController:
             task = self._active.cartesian.get(name)
             if task is not None:
                 task.set_target(*traj.sample(t))
-        tau_h, ratios, level_storages, evals = self._evaluate(self._active, state, dt, report)
+        tau_h, ratios, level_storages, evals, levels, tau_projected = self._evaluate(self._active, state, dt)
         if blending:
             if progress >= 1.0:
                 self._previous = self._blend = None
             else:
-                old = self._evaluate(self._previous, state, dt, False)[0]
+                old = self._evaluate(self._previous, state, dt)[0]
                 tau_h = (1.0 - progress) * old + progress * tau_h
         V_total = float(sum(V for _, V, _ in level_storages))
         tau_h[:N_BASE] = self._dead_band(tau_h[:N_BASE])
@@ -595,8 +594,8 @@ class WholeBodyController:
         torques = dict(zip(self.motor_joints, tau_l))
         if report:
             mobile = (out.kinetic, out.potential, out.storage_rate)
-            self._pending = (self._active, state, ratios, level_storages, evals, torques, twist, mobile, progress,
-                             saturated, t, legs)
+            self._pending = (self._active, state, ratios, level_storages, evals, levels, tau_projected, torques, twist,
+                             mobile, progress, saturated, t, legs)
         out = _new(ControlOutput)  # = ControlOutput(torques, twist, (), (), None, {}, {}, progress, saturated), cheaper
         out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=None, tool_poses={},
                             tool_wrenches={}, transition_progress=progress, saturated=saturated, leg_lengths=legs)
@@ -610,23 +609,29 @@ class WholeBodyController:
         pending, self._pending = self._pending, None
         if pending is None:
             raise RuntimeError("cycle_report: no reporting cycle to finish (call command(..., report=True) first)")
-        active, state, ratios, level_storages, evals, torques, twist, mobile, progress, saturated, t, legs = pending
-        storages = self._level_storages(state, level_storages)
+        (active, state, ratios, storages, evals, levels, tau_projected, torques, twist, mobile, progress, saturated,
+         t, legs) = pending
+        if levels is not None:  # the projector stack: what the command's lean evaluation left out
+            evals = [[obj.evaluate(state) if isinstance(obj, Manipulability) and not e.activation[0] else e
+                      for (_, obj), e in zip(tasks, level)] for tasks, level in zip(active.levels, evals)]
+            ratios = projected_torque_ratios(np.array([lv.tau for lv in levels]), tau_projected)
+            storages = self._level_storages(state, evals, storages)
         mobile = self._storage_report("mobile_base", *mobile[:2], t, rate=mobile[2])
         out = self._report(active, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t)
         out.leg_lengths.update(legs)
         return out
 
     @staticmethod
-    def _level_storages(state, level_storages):
-        """(kinetic, potential, rate) per level. The projector stack's kinetic energy of a level with
-        rows J_i: T_i = 1/2 x_dot_i^T Lambda_i x_dot_i, Lambda_i = (J_i M^-1 J_i^T)^+ its own task-space
-        inertia; the multi-level controller gives its own (5.64)."""
+    def _level_storages(state, evals, storages):
+        """(kinetic, potential, None) per level of the projector stack: T_i = 1/2 x_dot_i^T Lambda_i
+        x_dot_i with Lambda_i = (J_i M^-1 J_i^T)^+ the level's own task-space inertia, J_i the rows
+        of all its tasks (the inactive manipulability rows evaluated in full); S_i_dot comes from a
+        backward difference of the reports (``_storage_report``)."""
         out = []
-        for T, V, rate in level_storages:
-            if isinstance(T, HierarchyLevel):
-                T = 0.5 * rows_kinetic_form(T.J, state.M, state.M_inv, state.y_dot, rcond=1e-8) if T.dim else 0.0
-            out.append((T, V, rate))
+        for level, (_, V, _) in zip(evals, storages):
+            J = level[0].J if len(level) == 1 else np.concatenate([e.J for e in level])
+            T = 0.5 * rows_kinetic_form(J, state.M, state.M_inv, state.y_dot, rcond=1e-8) if J.shape[0] else 0.0
+            out.append((T, V, None))
         return out
 
     def _apply_payloads(self, s: float) -> None:

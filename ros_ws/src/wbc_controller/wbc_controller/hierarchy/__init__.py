@@ -30,6 +30,7 @@ from .hierarchy import (
     ProjectorType,
     TaskHierarchy,
     evaluate_hierarchy,
+    projected_torque_ratios,
 )
 from .projectors import (
     acceleration_projector,
@@ -81,6 +82,7 @@ __all__ = [
     "max_slope_from_torque_rate",
     "null_space_projector",
     "null_space_projector_from_null_basis",
+    "projected_torque_ratios",
     "projector_1xn",
     "projector_from_activation",
     "range_null_bases",

@@ -208,6 +208,15 @@ class HierarchyResult:
     activations: tuple[np.ndarray, ...] = field(default=())
 
 
+def projected_torque_ratios(taus: np.ndarray, tau_projected: np.ndarray) -> np.ndarray:
+    """(r,) |tau_p_i| / |tau_i| per level (1 where a level commands no torque): how much of a level's
+    torque passes the projection into the null space of the levels above (a diagnostic, read-only).
+    taus, tau_projected: (r, n) the levels' torques before and after projection [N m]."""
+    norms = np.sqrt(np.einsum("ij,ij->i", taus, taus))
+    pn = np.sqrt(np.einsum("ij,ij->i", tau_projected, tau_projected))
+    return _readonly(np.where(norms > 0.0, pn / np.where(norms > 0.0, norms, 1.0), 1.0))
+
+
 class TaskHierarchy:
     """Evaluate a priority stack of :class:`HierarchyLevel` with one projector type.
 
@@ -396,12 +405,7 @@ class TaskHierarchy:
         else:  # every projected direction fully active
             activations = [ones(lv.dim) for lv in levels[:-1]]
         tau = tau_p.sum(axis=0)
-        if ratios:
-            norms = np.sqrt(np.einsum("ij,ij->i", taus, taus))
-            pn = np.sqrt(np.einsum("ij,ij->i", tau_p, tau_p))
-            ratios = _readonly(np.where(norms > 0.0, pn / np.where(norms > 0.0, norms, 1.0), 1.0))
-        else:
-            ratios = None
+        ratios = projected_torque_ratios(taus, tau_p) if ratios else None
         return HierarchyResult(
             tau=_readonly(tau),
             tau_projected=_readonly(tau_p),
