@@ -604,13 +604,14 @@ class WholeBodyController:
     def cycle_report(self) -> ControlOutput:
         """The full output of the last ``command(..., report=True)``: its command plus the per-level
         storages, the mobile-base storage, task reports, tool poses and wrenches. Once per such
-        cycle, before the next one: the tool poses read that cycle's robot state (StateError once a
-        newer state reused the robot's Data)."""
+        cycle, before the next one: it reads that cycle's robot state (StateError once a newer state
+        reused the robot's Data)."""
         pending, self._pending = self._pending, None
         if pending is None:
             raise RuntimeError("cycle_report: no reporting cycle to finish (call command(..., report=True) first)")
         (active, state, ratios, storages, evals, levels, tau_projected, torques, twist, mobile, progress, saturated,
          t, legs) = pending
+        state.check_fresh()  # the manipulability rows and the tool poses read its Data
         if levels is not None:  # the projector stack: what the command's lean evaluation left out
             evals = [[obj.evaluate(state) if isinstance(obj, Manipulability) and not e.activation[0] else e
                       for (_, obj), e in zip(tasks, level)] for tasks, level in zip(active.levels, evals)]

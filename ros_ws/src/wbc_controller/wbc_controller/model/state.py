@@ -269,7 +269,8 @@ class RobotState:
             L = self._L = _ro(self._llt.matrixL())
         return L
 
-    def _check_fresh(self) -> None:
+    def check_fresh(self) -> None:
+        """Raise StateError if a newer state reused the robot's scratch Data this state reads."""
         if self._cycle is not None and self._cycle != self.robot._cycle:
             raise StateError(
                 "stale RobotState: a newer state reused the robot's scratch Data; "
@@ -280,14 +281,14 @@ class RobotState:
 
     def frame_pose(self, frame: str | int) -> pin.SE3:
         """Pose oMf of ``frame`` in world (a copy)."""
-        self._check_fresh()
+        self.check_fresh()
         fid = frame if isinstance(frame, int) else self.robot.frame_id(frame)
         return pin.SE3(self.data.oMf[fid])
 
     def frame_jacobian(self, frame: str | int, reference_frame=LOCAL_WORLD_ALIGNED) -> np.ndarray:
         """(6, n) frame Jacobian J S w.r.t. y_dot; rows (v [m/s], omega [rad/s]) in ``reference_frame``."""
         if self._cycle is not None and self._cycle != self.robot._cycle:
-            self._check_fresh()
+            self.check_fresh()
         key = (frame, reference_frame)
         J = self._frame_J.get(key)
         if J is None:
@@ -300,7 +301,7 @@ class RobotState:
     def frame_jacobian_time_variation(self, frame: str | int, reference_frame=LOCAL_WORLD_ALIGNED) -> np.ndarray:
         """(6, n) time derivative J_dot(y, y_dot) of :meth:`frame_jacobian` along this state's velocity
         (Pinocchio's computeJointJacobiansTimeVariation, one pass per frame on first read)."""
-        self._check_fresh()
+        self.check_fresh()
         key = (frame, reference_frame)
         dJ = self._frame_dJ.get(key)
         if dJ is None:
@@ -317,7 +318,7 @@ class RobotState:
 
     def joint_jacobian_world(self, joint_id: int) -> np.ndarray:
         """(6, n) Jacobian of Pinocchio joint ``joint_id`` in the WORLD convention, w.r.t. y_dot."""
-        self._check_fresh()
+        self.check_fresh()
         J = self._joint_J.get(joint_id)
         if J is None:
             J = _ro(pin.getJointJacobian(self.robot.model, self.data, joint_id, WORLD) @ self.robot.S)
@@ -335,7 +336,7 @@ class RobotState:
         For scalar joints along one chain, d J_j / d q_k = ad(J_k) J_j (spatial cross product
         (w_k x v_j + v_k x w_j, w_k x w_j)) for k < j and 0 otherwise; mapped to y by S.
         """
-        self._check_fresh()
+        self.check_fresh()
         J = pin.getJointJacobian(self.robot.model, self.data, joint_id, WORLD)  # (6, n_pin)
         v, w = J[:3].T, J[3:].T  # (n_pin, 3)
         Hv = np.cross(w[None, :, :], v[:, None, :]) + np.cross(v[None, :, :], w[:, None, :])  # [j, k, 3]
@@ -379,7 +380,7 @@ class RobotState:
         ``collision_query_distance``; smaller queries select their pairs from it (same pairs,
         distances and points as a query of their own).  Cached per ``d_max``.
         """
-        self._check_fresh()
+        self.check_fresh()
         res = self._collisions.get(d_max)
         if res is None:
             d_q = max(d_max, self.robot.collision_query_distance)
