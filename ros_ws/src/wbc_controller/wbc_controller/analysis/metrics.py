@@ -246,7 +246,7 @@ def format_summary(s: RunSummary) -> str:
     if s.first_command_wait_ms is not None:
         lines.append(f"first command {s.first_command_wait_ms:.3f} ms after its state (start-up, not in the latency)")
     if s.cycle_time_ms:
-        # /hierarchy_state carries the cycles that publish (storages and reports included): the dearer ones
+        # /hierarchy_state carries the cycles that publish, state to command (their reports come after it)
         lines.append("controller cycle (publishing cycles): " + ", ".join(f"{k} {v:.3f} ms" for k, v in s.cycle_time_ms.items()))
     d = s.diagnostics
     lines.append(f"diagnostics: {d.get('messages', 0)} statuses, {d.get('warnings', 0)} warnings, {d.get('errors', 0)} errors")
