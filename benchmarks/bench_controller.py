@@ -13,6 +13,7 @@ Prints one table.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import sys
 import tempfile
 import time
@@ -117,6 +118,34 @@ def _replay(ctl, states, gap: float) -> list[float]:
     return us
 
 
+def _stamp(msg) -> float:
+    """A message's header stamp [s]: the key that pairs a command with the state it answers."""
+    return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+
+
+@contextlib.contextmanager
+def _sim_and_controller(graph, *sim_parameters: str):
+    """The controller node (config/controller.yaml) and the sim node (empty scene, ``sim_parameters``
+    as ``name:=value``) as processes, up on ``graph``; both stopped on leaving."""
+    from ros_graph import NodeProcess, entry_script
+
+    with tempfile.TemporaryDirectory() as tmp:
+        ctl = NodeProcess(entry_script("wbc_controller", "controller_node"),
+                          ["--ros-args", "--params-file", str(ROOT / "config" / "controller.yaml")],
+                          log_path=Path(tmp) / "ctl.log")
+        sim_args = ["--ros-args", "-p", "scene:=empty"]
+        for p in sim_parameters:
+            sim_args += ["-p", p]
+        sim = NodeProcess(entry_script("justin_sim", "sim_node"), sim_args, log_path=Path(tmp) / "sim.log")
+        try:
+            graph.wait_for_node("/wbc_controller", 40.0, ctl)
+            graph.wait_for_node("/justin_sim", 40.0, sim)
+            yield
+        finally:
+            sim.stop()
+            ctl.stop()
+
+
 def closed_loop(seconds: float) -> dict[str, float]:
     """Sim (lockstep) + controller as two processes: steps per second, state-to-command latency,
     and the controller's cycle as the node measures it (its /diagnostics, last 1000 cycles).
@@ -128,7 +157,7 @@ def closed_loop(seconds: float) -> dict[str, float]:
     publishes it. The second window measures the latency with the observer, and its rate too."""
     from diagnostic_msgs.msg import DiagnosticArray
     from justin_sim import SimConfig
-    from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds  # rclpy: only for this part
+    from ros_graph import TestGraph, isolate_dds  # rclpy: only for this part
     from sensor_msgs.msg import JointState
 
     isolate_dds()
@@ -139,10 +168,10 @@ def closed_loop(seconds: float) -> dict[str, float]:
     sim_times: list[tuple[float, float]] = []  # (wall [s] of arrival, sim_time [s]) of the sim's diagnostics
 
     def on_state(msg):
-        state_t.setdefault(msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec, time.monotonic())
+        state_t.setdefault(_stamp(msg), time.monotonic())
 
     def on_cmd(msg):
-        t = msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
+        t = _stamp(msg)
         if t in state_t:
             latency.append((time.monotonic() - state_t[t]) * 1e3)
 
@@ -168,27 +197,16 @@ def closed_loop(seconds: float) -> dict[str, float]:
         return (s1 - s0) / dt / (w1 - w0)
 
     graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
-    with tempfile.TemporaryDirectory() as tmp:
-        ctl = NodeProcess(entry_script("wbc_controller", "controller_node"),
-                          ["--ros-args", "--params-file", str(ROOT / "config" / "controller.yaml")],
-                          log_path=Path(tmp) / "ctl.log")
-        sim = NodeProcess(entry_script("justin_sim", "sim_node"),
-                          ["--ros-args", "-p", "mode:=lockstep", "-p", "scene:=empty"], log_path=Path(tmp) / "sim.log")
-        try:
-            graph.wait_for_node("/wbc_controller", 40.0, ctl)
-            graph.wait_for_node("/justin_sim", 40.0, sim)
-            graph.spin_until(lambda: len(sim_times) > 1 and sim_times[-1][1] > 0.2, 60.0, "the loop to run")
-            rate = steps_per_second(seconds)
-            graph.node.create_subscription(JointState, "/joint_states", on_state, 100)
-            graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
-            graph.spin_until(lambda: len(latency) > 100, 60.0, "the observer to receive the loop")
-            n_lat = len(latency)
-            rate_observed = steps_per_second(seconds)
-            diag.clear()
-            graph.spin_until(lambda: "cycle_time_p99_ms" in diag, 5.0, "the controller's diagnostics")
-        finally:
-            sim.stop()
-            ctl.stop()
+    with _sim_and_controller(graph, "mode:=lockstep"):
+        graph.spin_until(lambda: len(sim_times) > 1 and sim_times[-1][1] > 0.2, 60.0, "the loop to run")
+        rate = steps_per_second(seconds)
+        graph.node.create_subscription(JointState, "/joint_states", on_state, 100)
+        graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
+        graph.spin_until(lambda: len(latency) > 100, 60.0, "the observer to receive the loop")
+        n_lat = len(latency)
+        rate_observed = steps_per_second(seconds)
+        diag.clear()
+        graph.spin_until(lambda: "cycle_time_p99_ms" in diag, 5.0, "the controller's diagnostics")
     graph.close()
     lat = np.array(latency[n_lat:])
     return {"rate": rate, "rate_observed": rate_observed, "p50": float(np.percentile(lat, 50)),
@@ -202,7 +220,7 @@ def real_time_latency(seconds: float, real_time_factor: float = 0.25) -> dict[st
     cycles and of the reporting ones (their stamps come back on /hierarchy_state), (median, p99) [ms].
     Unlike lockstep, the simulator does not wait: what a reporting cycle costs before its command is
     what its command is late by."""
-    from ros_graph import NodeProcess, TestGraph, entry_script, isolate_dds
+    from ros_graph import TestGraph, isolate_dds
     from sensor_msgs.msg import JointState
     from wbc_msgs.msg import HierarchyState
 
@@ -212,34 +230,19 @@ def real_time_latency(seconds: float, real_time_factor: float = 0.25) -> dict[st
     latency: list[tuple[float, float]] = []  # (stamp, ms)
     reporting: set[float] = set()
 
-    def stamp(msg) -> float:
-        return msg.header.stamp.sec + 1e-9 * msg.header.stamp.nanosec
-
     def on_cmd(msg):
-        t = stamp(msg)
+        t = _stamp(msg)
         if t in state_t:
             latency.append((t, (time.monotonic() - state_t[t]) * 1e3))
 
-    with tempfile.TemporaryDirectory() as tmp:
-        ctl = NodeProcess(entry_script("wbc_controller", "controller_node"),
-                          ["--ros-args", "--params-file", str(ROOT / "config" / "controller.yaml")],
-                          log_path=Path(tmp) / "ctl.log")
-        sim = NodeProcess(entry_script("justin_sim", "sim_node"),
-                          ["--ros-args", "-p", "mode:=realtime", "-p", "scene:=empty",
-                           "-p", f"real_time_factor:={real_time_factor}"], log_path=Path(tmp) / "sim.log")
-        try:
-            graph.wait_for_node("/wbc_controller", 40.0, ctl)
-            graph.wait_for_node("/justin_sim", 40.0, sim)
-            graph.node.create_subscription(JointState, "/joint_states",
-                                           lambda m: state_t.setdefault(stamp(m), time.monotonic()), 100)
-            graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
-            graph.node.create_subscription(HierarchyState, "/hierarchy_state", lambda m: reporting.add(stamp(m)), 100)
-            graph.spin_until(lambda: len(latency) > 200, 60.0, "the observer to receive the loop")
-            n0 = len(latency)
-            graph.spin_for(seconds)
-        finally:
-            sim.stop()
-            ctl.stop()
+    with _sim_and_controller(graph, "mode:=realtime", f"real_time_factor:={real_time_factor}"):
+        graph.node.create_subscription(JointState, "/joint_states",
+                                       lambda m: state_t.setdefault(_stamp(m), time.monotonic()), 100)
+        graph.node.create_subscription(JointState, "/joint_effort_command", on_cmd, 100)
+        graph.node.create_subscription(HierarchyState, "/hierarchy_state", lambda m: reporting.add(_stamp(m)), 100)
+        graph.spin_until(lambda: len(latency) > 200, 60.0, "the observer to receive the loop")
+        n0 = len(latency)
+        graph.spin_for(seconds)
     graph.close()
     measured = latency[n0:]
     out = {}
