@@ -183,8 +183,14 @@ def test_with_sim_time_the_watchdog_holds_when_the_simulator_stops(launch, graph
             if st.name == "wbc_controller":
                 diags.append((time.monotonic(), st.level == DiagnosticStatus.ERROR, st.message))
 
+    last_state = [0.0]  # when the simulator's newest state reached this process
+
+    def on_state(_msg):
+        last_state[0] = time.monotonic()
+
     graph.node.create_subscription(JointState, "/joint_effort_command", lambda _m: cmds.append(time.monotonic()), 100)
     graph.node.create_subscription(DiagnosticArray, "/diagnostics", on_diag, 10)
+    graph.node.create_subscription(JointState, "/joint_states", on_state, 10)
     sim = start_sim(launch, graph, "--ros-args", "-p", "mode:=realtime", "-p", "scene:=empty")
     ctl = start_controller(launch, graph, "-p", "use_sim_time:=true")
     graph.spin_until(lambda: len(cmds) > 200, 40.0, "commands on sim time")
@@ -207,13 +213,18 @@ def test_with_sim_time_the_watchdog_holds_when_the_simulator_stops(launch, graph
     after = [d[1:] for d in diags if d[0] > t_stop]
     assert errors, (f"no ERROR in the second after the simulator stopped; diagnostics after it: {after[:3]} ({len(after)}); "
                     f"controller alive: {ctl.proc.poll() is None}, its log: {ctl.output()[-1500:]}")
-    delay = errors[0][0] - t_stop  # the state's age at the hold + the sim's reaction to SIGINT (~10-15 ms)
+    # from the last state, not from SIGINT: how long the simulator takes to stop publishing is its own
+    # shutdown (10-15 ms usually, 60 ms once in CI on a loaded machine), not the watchdog's
+    delay = errors[0][0] - last_state[0]
     age = re.search(r"no state for (\d+) ms", errors[0][2])  # the state's age when the controller held
-    print(f"sim time, simulator stopped: ERROR received {delay * 1e3:.1f} ms after SIGINT, '{errors[0][2]}'; "
+    print(f"sim time, simulator stopped: last state {(last_state[0] - t_stop) * 1e3:.1f} ms after SIGINT, ERROR "
+          f"received {delay * 1e3:.1f} ms after it, '{errors[0][2]}'; "
           f"{sum(d[0] > t_stop for d in diags)} diagnostics in the second after")
     assert age, errors[0][2]
     assert STATE_TIMEOUT * 1e3 <= int(age.group(1)) < (STATE_TIMEOUT + 0.010) * 1e3  # timeout + 10 ms
-    assert delay < STATE_TIMEOUT + 0.040  # + the sim's own shutdown (~15 ms) and DDS/scheduling slack
+    assert last_state[0] > t_stop - 0.1  # states flowed up to the stop
+    # the controller's age is from its own receipt: this process may have had that state some ms later
+    assert STATE_TIMEOUT - 0.010 <= delay < STATE_TIMEOUT + 0.040  # timeout + 10 ms + DDS/scheduling slack
     assert any(c > t_stop + STATE_TIMEOUT for c in cmds)  # the hold command
     assert sum(d[0] > t_stop for d in diags) >= 3  # the 4 Hz diagnostics go on without /clock
 
