@@ -214,7 +214,7 @@ def test_with_sim_time_the_watchdog_holds_when_the_simulator_stops(launch, graph
     assert errors, (f"no ERROR in the second after the simulator stopped; diagnostics after it: {after[:3]} ({len(after)}); "
                     f"controller alive: {ctl.proc.poll() is None}, its log: {ctl.output()[-1500:]}")
     # from the last state, not from SIGINT: how long the simulator takes to stop publishing is its own
-    # shutdown (10-15 ms usually, 60 ms once in CI on a loaded machine), not the watchdog's
+    # shutdown (under 1 ms here, about 60 ms once in CI on a loaded machine), not the watchdog's
     delay = errors[0][0] - last_state[0]
     age = re.search(r"no state for (\d+) ms", errors[0][2])  # the state's age when the controller held
     print(f"sim time, simulator stopped: last state {(last_state[0] - t_stop) * 1e3:.1f} ms after SIGINT, ERROR "
