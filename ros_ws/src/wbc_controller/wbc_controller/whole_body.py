@@ -28,7 +28,7 @@ The mobile-base storage is (5.21) in both.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from functools import partial
 from pathlib import Path
 
@@ -592,14 +592,13 @@ class WholeBodyController:
         if not math.isfinite(sum(tau_l) + sum(twist)):
             raise NonFiniteOutput("the control cycle produced NaN/Inf torques or base velocities")
         torques = dict(zip(self.motor_joints, tau_l))
+        cmd = _new(ControlOutput)  # = ControlOutput(torques, twist, (), (), None, {}, {}, progress, saturated), cheaper
+        cmd.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=None, tool_poses={},
+                            tool_wrenches={}, transition_progress=progress, saturated=saturated, leg_lengths=legs)
         if report:
             mobile = (out.kinetic, out.potential, out.storage_rate)
-            self._pending = (self._active, state, ratios, level_storages, evals, levels, tau_projected, torques, twist,
-                             mobile, progress, saturated, t, legs)
-        out = _new(ControlOutput)  # = ControlOutput(torques, twist, (), (), None, {}, {}, progress, saturated), cheaper
-        out.__dict__.update(torques=torques, base_twist=twist, tasks=(), levels=(), mobile_base=None, tool_poses={},
-                            tool_wrenches={}, transition_progress=progress, saturated=saturated, leg_lengths=legs)
-        return out
+            self._pending = (self._active, state, ratios, level_storages, evals, levels, tau_projected, mobile, t, cmd)
+        return cmd
 
     def cycle_report(self) -> ControlOutput:
         """The full output of the last ``command(..., report=True)``: its command plus the per-level
@@ -609,8 +608,7 @@ class WholeBodyController:
         pending, self._pending = self._pending, None
         if pending is None:
             raise RuntimeError("cycle_report: no reporting cycle to finish (call command(..., report=True) first)")
-        (active, state, ratios, storages, evals, levels, tau_projected, torques, twist, mobile, progress, saturated,
-         t, legs) = pending
+        active, state, ratios, storages, evals, levels, tau_projected, mobile, t, cmd = pending
         state.check_fresh()  # the manipulability rows and the tool poses read its Data
         if levels is not None:  # the projector stack: what the command's lean evaluation left out
             evals = [[obj.evaluate(state) if isinstance(obj, Manipulability) and not e.activation[0] else e
@@ -618,9 +616,7 @@ class WholeBodyController:
             ratios = projected_torque_ratios(np.array([lv.tau for lv in levels]), tau_projected)
             storages = self._level_storages(state, evals, storages)
         mobile = self._storage_report("mobile_base", *mobile[:2], t, rate=mobile[2])
-        out = self._report(active, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t)
-        out.leg_lengths.update(legs)
-        return out
+        return self._report(active, state, ratios, storages, evals, cmd, mobile, t)
 
     @staticmethod
     def _level_storages(state, evals, storages):
@@ -693,7 +689,8 @@ class WholeBodyController:
         self._last_cmd = (l0 + d0, l1 + d1, l2 + d2)
         return self._last_cmd
 
-    def _report(self, active, state, ratios, storages, evals, torques, twist, mobile, progress, saturated, t):
+    def _report(self, active, state, ratios, storages, evals, cmd: ControlOutput, mobile, t) -> ControlOutput:
+        """The command ``cmd`` with the cycle's task reports, storages, tool poses and wrenches."""
         tasks, tool_poses, tool_wrenches = [], {}, {}
         for i, (specs_objs, level_evals) in enumerate(zip(active.levels, evals)):
             for (spec, obj), e in zip(specs_objs, level_evals):
@@ -705,8 +702,8 @@ class WholeBodyController:
                     tool_wrenches[spec.name] = np.array(e.F)
         reports = [self._storage_report(active.spec.levels[i].name, T, V, t, rate)
                    for i, (T, V, rate) in enumerate(storages)]
-        return ControlOutput(torques, twist, tuple(tasks), tuple(reports), mobile, tool_poses, tool_wrenches,
-                             progress, saturated)
+        return replace(cmd, tasks=tuple(tasks), levels=tuple(reports), mobile_base=mobile, tool_poses=tool_poses,
+                       tool_wrenches=tool_wrenches, leg_lengths=dict(cmd.leg_lengths))
 
     def _storage_report(self, name, kinetic, potential, t, rate=None) -> LevelStorageReport:
         """S = kinetic + potential; without a given rate, the backward difference since the last report."""
